@@ -1,0 +1,43 @@
+# deltaplus — the commands a user needs. Every target installs missing Debian packages first.
+JOBS ?= $(shell nproc)
+BUILD := build/release
+DP := $(BUILD)/deltaplus
+PY := /usr/bin/python3
+
+.PHONY: all deps build run test test-sanitize bench validate fuzz clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+build: deps
+	@cmake --preset release >/dev/null
+	@cmake --build --preset release -j $(JOBS)
+
+run: build
+	@$(DP) run --out output/default
+	@echo "Output written to $(CURDIR)/output/default (open particles.pvd in ParaView)"
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
+
+test-sanitize: deps
+	@cmake --preset debug >/dev/null
+	@cmake --build --preset debug -j $(JOBS)
+	@cd build/debug && ctest --output-on-failure -j $(JOBS) -L unit --timeout 900
+
+bench: build
+	@$(PY) bench/run_bench.py --deltaplus $(DP) --bench-dir $(BUILD)/bench
+
+validate: build
+	@$(PY) validation/run_all.py --deltaplus $(DP)
+
+fuzz: deps
+	@DELTAPLUS_WITH_FUZZ=1 bash scripts/install-deps.sh
+	@cmake --preset fuzz >/dev/null
+	@cmake --build --preset fuzz -j $(JOBS) --target fuzz_case_reader
+	@build/fuzz/fuzz/fuzz_case_reader -max_total_time=$${FUZZ_SECONDS:-60} fuzz/corpus
+
+clean:
+	rm -rf build

@@ -1,0 +1,149 @@
+#pragma once
+// The validated configuration of a run. A Case is plain data: the reader (case_reader.hpp)
+// fills it from a TOML file, applies every default and checks every value; the builder
+// turns it into particles. Vectors are stored with `dimension` components.
+// Every key is documented in docs/cases.md; the defaults below are the documented ones.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace dp {
+
+using Vector = std::vector<double>;
+
+/// Where a value came from, for error messages ("file:line").
+struct SourceRef {
+  std::string file;
+  int line = 0;
+};
+
+struct CaseInfo {
+  std::string name = "case";
+  std::string description;
+  int dimension = 2;
+};
+
+struct DomainSpec {
+  Vector min, max;                ///< required: the region the fluid may occupy
+  std::vector<bool> periodic;     ///< default: all false
+  SourceRef src;
+};
+
+struct ResolutionSpec {
+  double dx = 0.0;                ///< required: particle spacing Δx
+  double h_over_dx = 2.0;         ///< smoothing length h = h_over_dx · Δx
+  Vector origin;                  ///< lattice origin (default 0): particles at origin + (k + ½)Δx
+  SourceRef src;
+};
+
+struct PhysicsSpec {
+  double rho0 = 1000.0;           ///< reference density
+  double c0 = 0.0;                ///< required: artificial speed of sound
+  double nu = 0.0;                ///< kinematic viscosity (physical)
+  double alpha = 0.0;             ///< artificial viscosity coefficient α
+  double delta = 0.1;             ///< δ of the δ-SPH diffusive term (0 switches it off)
+  Vector gravity;                 ///< body force per unit mass (default 0)
+  double background_pressure = 0.0;  ///< p_b added to the EOS (confined flows)
+  bool tic = true;                ///< tensile-instability control in the pressure term
+  bool ghost_pressure_clamp = false; ///< clamp extrapolated ghost pressures at ≥ 0
+  SourceRef src;
+};
+
+struct TimeSpec {
+  double end = 0.0;               ///< required: end time
+  double cfl = 1.0;               ///< acoustic CFL: Δt = cfl · h / (c0 + U_max)
+  double dt_max = 0.0;            ///< optional upper bound on Δt (0: none)
+  double output_interval = 0.0;   ///< VTK / diagnostics interval (0: end/50)
+  double probe_interval = 0.0;    ///< probes.csv interval (0: every step)
+  SourceRef src;
+};
+
+struct ShiftingSpec {
+  std::string mode = "deltaplus"; ///< "deltaplus" | "none"
+  double R = 0.2;                 ///< anti-clustering coefficient (Sun et al. 2017)
+  double n = 4.0;                 ///< its exponent
+  double lambda_surface = 0.2;    ///< λ ≤ this: free surface (Marrone et al. 2010)
+  double lambda_interior = 0.75;  ///< λ > this: interior
+  double lambda_tangential = 0.4; ///< in the free-surface region: no shift below, tangential above
+  double max_shift = 0.1;         ///< cap on |δr| as a fraction of Δx (counted when it acts)
+  SourceRef src;
+};
+
+/// A fluid block: the lattice points inside the shape become fluid particles.
+struct FluidSpec {
+  std::string name;
+  std::string shape = "box";      ///< "box" | "polygon" | "circle" (sphere in 3D)
+  Vector min, max;                ///< box
+  std::vector<Vector> vertices;   ///< polygon (2D)
+  Vector center;                  ///< circle; also the origin of velocity_gradient
+  double radius = 0.0;            ///< circle
+  Vector velocity;                ///< uniform initial velocity (default 0)
+  std::vector<Vector> velocity_gradient;  ///< u += G (x − center), a D×D matrix (default 0)
+  std::string profile = "none";   ///< "none" | "taylor_green"
+  double amplitude = 1.0;         ///< taylor_green: U
+  double wavelength = 1.0;        ///< taylor_green: L (u = U sin(2πx/L) cos(2πy/L) …)
+  bool hydrostatic = false;       ///< initial pressure ρ0 |g| (surface − height)
+  double surface = std::numeric_limits<double>::quiet_NaN();  ///< free-surface height (default: top of the block)
+  SourceRef src;
+};
+
+/// A solid wall, filled with ghost particles on the fluid lattice to a depth of the
+/// kernel support (2h) behind its surface.
+struct WallSpec {
+  std::string name;
+  std::string shape = "box";      ///< "box" (solid box) | "tank" (container around min..max) | "polygon"
+  Vector min, max;                ///< box: the solid; tank: the inner (fluid) side
+  bool top = false;               ///< tank: closed on top too
+  std::vector<Vector> vertices;   ///< polygon: the solid (2D)
+  Vector velocity;                ///< prescribed wall velocity (a moving lid), default 0
+  std::string slip = "free-slip"; ///< "free-slip" | "no-slip"
+  SourceRef src;
+};
+
+struct ProbeSpec {
+  std::string name;
+  Vector position;                ///< pressure probe, SPH-interpolated from fluid only
+  SourceRef src;
+};
+
+struct GaugeSpec {
+  std::string name;
+  Vector position;                ///< the horizontal coordinates (D−1 of them) of a wave gauge
+  SourceRef src;
+};
+
+struct OutputSpec {
+  bool vtk = true;
+  bool ghosts = true;             ///< write ghosts into the VTK files (tagged by kind)
+  std::string snapshot_field = "pressure";  ///< "pressure" | "velocity" | "density" | "vorticity"
+  std::string snapshots = "last"; ///< "none" | "last" | "all"
+  SourceRef src;
+};
+
+struct GuardSpec {
+  double max_density_error = 0.2; ///< stop when max |ρ − ρ0|/ρ0 exceeds this
+  double min_dt_ratio = 1e-3;     ///< stop when Δt falls below this fraction of its initial value
+  SourceRef src;
+};
+
+struct Case {
+  std::string file;               ///< where it was read from ("<built-in:name>" for embedded)
+  CaseInfo info;
+  DomainSpec domain;
+  ResolutionSpec resolution;
+  PhysicsSpec physics;
+  TimeSpec time;
+  ShiftingSpec shifting;
+  std::vector<FluidSpec> fluids;
+  std::vector<WallSpec> walls;
+  std::vector<ProbeSpec> probes;
+  std::vector<GaugeSpec> gauges;
+  OutputSpec output;
+  GuardSpec guard;
+
+  [[nodiscard]] double h() const { return resolution.h_over_dx * resolution.dx; }
+};
+
+}  // namespace dp

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(unit_tests ${UNIT_SOURCES})
+target_link_libraries(unit_tests PRIVATE deltaplus GTest::gtest GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE
+  DELTAPLUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  DELTAPLUS_CLI="$<TARGET_FILE:deltaplus_cli>")
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+file(GLOB PHYSICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp)
+if(PHYSICS_SOURCES)
+  add_executable(physics_tests ${PHYSICS_SOURCES})
+  target_link_libraries(physics_tests PRIVATE deltaplus GTest::gtest GTest::gtest_main)
+  target_compile_definitions(physics_tests PRIVATE
+    DELTAPLUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    DELTAPLUS_CLI="$<TARGET_FILE:deltaplus_cli>")
+  gtest_discover_tests(physics_tests PROPERTIES LABELS physics DISCOVERY_TIMEOUT 60)
+endif()
+
+# Script-level tests (the CLI end to end, VTK files read back by VTK's own reader).
+file(GLOB SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_*.py)
+foreach(t ${SCRIPT_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  add_test(NAME script.${name}
+           COMMAND ${DELTAPLUS_PYTHON} ${t} --deltaplus $<TARGET_FILE:deltaplus_cli>
+                   --source-dir ${CMAKE_SOURCE_DIR})
+  set_tests_properties(script.${name} PROPERTIES LABELS script)
+endforeach()
