@@ -1,0 +1,289 @@
+#include "deltaplus/case/builder.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <optional>
+
+#include "deltaplus/case/case_error.hpp"
+#include "deltaplus/particles/shapes.hpp"
+
+namespace dp {
+
+template <int D>
+FluidParams<D> make_params(const Case& c) {
+  FluidParams<D> p;
+  p.dx = c.resolution.dx;
+  p.h = c.h();
+  p.kernel = WendlandC2<D>(p.h);
+  p.rho0 = c.physics.rho0;
+  p.c0 = c.physics.c0;
+  p.background_pressure = c.physics.background_pressure;
+  p.delta = c.physics.delta;
+  p.nu = c.physics.nu;
+  p.alpha = c.physics.alpha;
+  // K μ with K = 2(d+2): the physical part K ρ0 ν, the artificial part α h c0 ρ0.
+  p.K_mu = 2.0 * (D + 2) * p.rho0 * p.nu + p.alpha * p.h * p.c0 * p.rho0;
+  p.tic = c.physics.tic;
+  p.ghost_pressure_clamp = c.physics.ghost_pressure_clamp;
+  p.gravity = to_vec<D>(c.physics.gravity);
+  return p;
+}
+
+namespace {
+
+using Index = std::array<long, 3>;
+
+template <int D>
+struct Lattice {
+  Vec<D> origin;
+  double dx;
+
+  [[nodiscard]] Vec<D> point(const Index& i) const {
+    Vec<D> x;
+    for (int k = 0; k < D; ++k) x[k] = origin[k] + (static_cast<double>(i[k]) + 0.5) * dx;
+    return x;
+  }
+
+  /// Call f(index, x) for every lattice point in [lo, hi].
+  template <class F>
+  void for_each_in(const Vec<D>& lo, const Vec<D>& hi, F&& f) const {
+    Index a{}, b{}, i{};
+    for (int k = 0; k < D; ++k) {
+      a[k] = static_cast<long>(std::ceil((lo[k] - origin[k]) / dx - 0.5 - 1e-9));
+      b[k] = static_cast<long>(std::floor((hi[k] - origin[k]) / dx - 0.5 + 1e-9));
+      if (b[k] < a[k]) return;
+    }
+    i = a;
+    while (true) {
+      f(i, point(i));
+      int k = 0;
+      while (k < D && ++i[k] > b[k]) { i[k] = a[k]; ++k; }
+      if (k == D) break;
+    }
+  }
+};
+
+template <int D>
+Shape<D> fluid_shape(const FluidSpec& f) {
+  if (f.shape == "circle") return Shape<D>::make_circle(to_vec<D>(f.center), f.radius);
+  if (f.shape == "polygon") {
+    std::vector<Eigen::Vector2d> v;
+    for (const auto& p : f.vertices) v.emplace_back(p.at(0), p.at(1));
+    return Shape<D>::make_polygon(v);
+  }
+  return Shape<D>::make_box(to_vec<D>(f.min), to_vec<D>(f.max));
+}
+
+/// A wall's solid region and the part of it that holds ghosts.
+template <int D>
+struct WallGeometry {
+  const WallSpec* spec = nullptr;
+  Shape<D> solid;           ///< box / polygon; for a tank: the inner (fluid) box
+  bool tank = false;
+  double depth = 0.0;       ///< ghost layer depth: the kernel support 2h
+
+  [[nodiscard]] Vec<D> lo() const { return tank ? Vec<D>(solid.lo.array() - depth) : solid.lo; }
+  [[nodiscard]] Vec<D> hi() const {
+    if (!tank) return solid.hi;
+    Vec<D> h = solid.hi.array() + depth;
+    if (!spec->top) h[D - 1] = solid.hi[D - 1];
+    return h;
+  }
+  [[nodiscard]] bool in_solid(const Vec<D>& x) const {
+    if (!tank) return solid.contains(x);
+    const bool in_outer = (x.array() >= lo().array()).all() && (x.array() <= hi().array()).all();
+    return in_outer && !solid.contains(x);
+  }
+  /// Ghost positions: inside the solid, within the kernel support of its surface.
+  [[nodiscard]] bool holds_ghost(const Vec<D>& x) const {
+    return in_solid(x) && solid.distance_to_surface(x) < depth;
+  }
+};
+
+template <int D>
+WallGeometry<D> wall_geometry(const WallSpec& w, double depth) {
+  WallGeometry<D> g;
+  g.spec = &w;
+  g.depth = depth;
+  if (w.shape == "polygon") {
+    std::vector<Eigen::Vector2d> v;
+    for (const auto& p : w.vertices) v.emplace_back(p.at(0), p.at(1));
+    g.solid = Shape<D>::make_polygon(v);
+  } else {
+    g.solid = Shape<D>::make_box(to_vec<D>(w.min), to_vec<D>(w.max));
+    g.tank = (w.shape == "tank");
+  }
+  return g;
+}
+
+template <int D>
+bool inside_periodic_range(const Box<D>& b, const Vec<D>& x) {
+  for (int k = 0; k < D; ++k)
+    if (b.periodic[k] && (x[k] < b.lo[k] || x[k] >= b.hi[k])) return false;
+  return true;
+}
+
+template <int D>
+void set_initial_fluid_state(const FluidSpec& f, const Shape<D>& shape, const FluidParams<D>& par,
+                             const Vec<D>& x, Vec<D>& u, double& rho) {
+  u = to_vec<D>(f.velocity);
+  const Vec<D> centre = f.center.empty() ? Vec<D>(0.5 * (shape.lo + shape.hi)) : to_vec<D>(f.center);
+  if (!f.velocity_gradient.empty()) {
+    Mat<D> G = Mat<D>::Zero();
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b < D; ++b) G(a, b) = f.velocity_gradient.at(a).at(b);
+    u += G * (x - centre);
+  }
+  double p = par.background_pressure;
+  if (f.profile == "taylor_green") {
+    // Taylor & Green (1937): u = U sin kx cos ky, v = −U cos kx sin ky,
+    // p = ρ0 U²/4 (cos 2kx + cos 2ky), k = 2π/L.
+    const double k = 2.0 * std::numbers::pi / f.wavelength, U = f.amplitude;
+    u[0] += U * std::sin(k * x[0]) * std::cos(k * x[1]);
+    u[1] += -U * std::cos(k * x[0]) * std::sin(k * x[1]);
+    p += 0.25 * par.rho0 * U * U * (std::cos(2 * k * x[0]) + std::cos(2 * k * x[1]));
+  }
+  if (f.hydrostatic) {
+    const double surface = std::isnan(f.surface) ? shape.hi[D - 1] : f.surface;
+    p += par.rho0 * par.gravity.norm() * (surface - x[D - 1]);
+  }
+  rho = par.density(p);
+}
+
+}  // namespace
+
+template <int D>
+State<D> build_state(const Case& c) {
+  State<D> s;
+  s.params = make_params<D>(c);
+  const double dx = c.resolution.dx;
+  const double support = 2.0 * s.params.h;
+  std::vector<CaseProblem> problems;
+  auto problem = [&](const SourceRef& src, std::string key, std::string msg) {
+    problems.push_back({src.file.empty() ? c.file : src.file, src.line, std::move(key), std::move(msg)});
+  };
+
+  s.domain.lo = to_vec<D>(c.domain.min);
+  s.domain.hi = to_vec<D>(c.domain.max);
+  for (int k = 0; k < D; ++k) s.domain.periodic[k] = k < static_cast<int>(c.domain.periodic.size()) && c.domain.periodic[k];
+
+  const Lattice<D> lattice{to_vec<D>(c.resolution.origin), dx};
+  for (int k = 0; k < D; ++k) {
+    if (!s.domain.periodic[k]) continue;
+    const double n = (s.domain.hi[k] - s.domain.lo[k]) / dx;
+    const double shift = (s.domain.lo[k] - lattice.origin[k]) / dx;
+    if (std::abs(n - std::round(n)) > 1e-6 || std::abs(shift - std::round(shift)) > 1e-6)
+      problem(c.domain.src, "domain", fmt::format("periodic axis {}: the domain length {} and its start must be whole multiples of resolution.dx = {} from resolution.origin", k, s.domain.hi[k] - s.domain.lo[k], dx));
+    if (s.domain.hi[k] - s.domain.lo[k] < 3.0 * support)
+      problem(c.domain.src, "domain", fmt::format("periodic axis {} must be at least three kernel supports (3·2h = {}) long", k, 3.0 * support));
+  }
+  if (!problems.empty()) throw CaseErrors(problems);
+
+  // Ghosts: one per lattice site, the first wall that claims a site owns it.
+  std::vector<WallGeometry<D>> walls;
+  for (const auto& w : c.walls) walls.push_back(wall_geometry<D>(w, support));
+  std::map<Index, std::size_t> ghost_site;
+  auto& g = s.ghosts;
+  g.mass = s.params.rho0 * std::pow(dx, D);
+  for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+    const auto& wg = walls[wi];
+    WallInfo info{c.walls[wi].name.empty() ? fmt::format("wall{}", wi) : c.walls[wi].name,
+                  c.walls[wi].slip == "no-slip", 0};
+    const Vec<D> uw = to_vec<D>(c.walls[wi].velocity);
+    lattice.for_each_in(wg.lo(), wg.hi(), [&](const Index& idx, const Vec<D>& x) {
+      if (!wg.holds_ghost(x) || !inside_periodic_range(s.domain, x)) return;
+      if (!ghost_site.emplace(idx, g.pos.size()).second) return;
+      g.pos.push_back(x);
+      g.wall_vel.push_back(uw);
+      g.wall_acc.push_back(Vec<D>::Zero());
+      g.p.push_back(s.params.background_pressure);
+      g.rho.push_back(s.params.rho0);
+      g.visc_vel.push_back(uw);
+      g.no_slip.push_back(info.no_slip ? 1 : 0);
+      g.owner.push_back(static_cast<std::int32_t>(wi));
+      g.id.push_back(static_cast<std::int64_t>(g.pos.size() - 1));
+      g.body_pos.push_back(Vec<D>::Zero());
+      ++info.ghosts;
+    });
+    s.walls.push_back(info);
+  }
+
+  // Fluid: lattice points inside each block; overlapping blocks share a site once.
+  auto& f = s.fluid;
+  f.mass = s.params.rho0 * std::pow(dx, D);
+  std::map<Index, std::size_t> fluid_site;
+  for (std::size_t bi = 0; bi < c.fluids.size(); ++bi) {
+    const auto& spec = c.fluids[bi];
+    const std::string key = fmt::format("fluid[{}]", bi);
+    const Shape<D> shape = fluid_shape<D>(spec);
+    std::size_t outside = 0, placed = 0;
+    std::vector<std::size_t> overlaps(walls.size(), 0);
+    lattice.for_each_in(shape.lo, shape.hi, [&](const Index& idx, const Vec<D>& x) {
+      if (!shape.contains(x)) return;
+      bool out = false;
+      for (int k = 0; k < D; ++k) out = out || x[k] < s.domain.lo[k] || x[k] > s.domain.hi[k];
+      if (out) { ++outside; return; }
+      bool in_wall = false;
+      for (std::size_t wi = 0; wi < walls.size(); ++wi)
+        if (walls[wi].in_solid(x)) { ++overlaps[wi]; in_wall = true; }
+      if (in_wall) return;
+      if (!fluid_site.emplace(idx, f.pos.size()).second) return;
+      Vec<D> u;
+      double rho;
+      set_initial_fluid_state(spec, shape, s.params, x, u, rho);
+      f.pos.push_back(x);
+      f.vel.push_back(u);
+      f.rho.push_back(rho);
+      f.id.push_back(static_cast<std::int64_t>(f.pos.size() - 1));
+      ++placed;
+    });
+    if (outside > 0)
+      problem(spec.src, key, fmt::format("{} lattice points of this block lie outside the domain [{}] .. [{}]", outside,
+                                         fmt::join(c.domain.min, ", "), fmt::join(c.domain.max, ", ")));
+    for (std::size_t wi = 0; wi < walls.size(); ++wi)
+      if (overlaps[wi] > 0)
+        problem(spec.src, key, fmt::format("overlaps wall '{}' ({}): {} particles would lie inside the solid", s.walls[wi].name,
+                                           c.walls[wi].src.line > 0 ? fmt::format("line {}", c.walls[wi].src.line) : std::string("walls"),
+                                           overlaps[wi]));
+    if (placed == 0 && outside == 0)
+      problem(spec.src, key, fmt::format("holds no lattice point: the block is smaller than resolution.dx = {}", dx));
+  }
+  if (!problems.empty()) throw CaseErrors(problems);
+  if (f.pos.empty()) throw CaseErrors({{c.file, 0, "fluid", "the case has no fluid particle"}});
+
+  const std::size_t n = f.pos.size();
+  f.p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) f.p[i] = s.params.pressure(f.rho[i]);
+  f.drho.assign(n, 0.0);
+  f.acc.assign(n, Vec<D>::Zero());
+  f.lambda.assign(n, 1.0);
+  f.surface.assign(n, static_cast<std::uint8_t>(SurfaceKind::interior));
+  f.normal.assign(n, Vec<D>::Zero());
+  f.shift.assign(n, Vec<D>::Zero());
+
+  // The grids cover the domain and every ghost, with one support of margin on open axes.
+  s.grid_box = s.domain;
+  for (const auto& x : g.pos)
+    for (int k = 0; k < D; ++k)
+      if (!s.domain.periodic[k]) {
+        s.grid_box.lo[k] = std::min(s.grid_box.lo[k], x[k]);
+        s.grid_box.hi[k] = std::max(s.grid_box.hi[k], x[k]);
+      }
+  for (int k = 0; k < D; ++k)
+    if (!s.domain.periodic[k]) {
+      s.grid_box.lo[k] -= support;
+      s.grid_box.hi[k] += support;
+    }
+  return s;
+}
+
+template State<2> build_state<2>(const Case&);
+template State<3> build_state<3>(const Case&);
+template FluidParams<2> make_params<2>(const Case&);
+template FluidParams<3> make_params<3>(const Case&);
+
+}  // namespace dp

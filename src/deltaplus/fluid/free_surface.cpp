@@ -1,0 +1,120 @@
+#include "deltaplus/fluid/free_surface.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+namespace dp {
+
+template <int D>
+double smallest_eigenvalue(const Mat<D>& A) {
+  if constexpr (D == 2) {
+    const double tr = A(0, 0) + A(1, 1);
+    const double d = A(0, 0) - A(1, 1);
+    const double off = 0.5 * (A(0, 1) + A(1, 0));
+    return 0.5 * tr - std::sqrt(0.25 * d * d + off * off);
+  } else {
+    Eigen::SelfAdjointEigenSolver<Mat<D>> es(0.5 * (A + A.transpose()), Eigen::EigenvaluesOnly);
+    return es.eigenvalues()[0];
+  }
+}
+
+template <int D>
+void renormalization_eigenvalues(State<D>& s) {
+  auto& f = s.fluid;
+  const auto& g = s.ghosts;
+  const auto& kernel = s.params.kernel;
+  const std::size_t n = f.size();
+  f.lambda.resize(n);
+  f.normal.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec<D> xi = f.pos[i];
+    Mat<D> M = Mat<D>::Zero();
+    Vec<D> sum_grad = Vec<D>::Zero();
+    auto add = [&](const Vec<D>& rij, double r2, double V) {
+      const Vec<D> gradV = kernel.grad_factor(std::sqrt(r2)) * V * rij;  // ∇_iW_ij V_j
+      M.noalias() += rij * gradV.transpose();
+      sum_grad += gradV;
+    };
+    s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+      if (j != i) add(rij, r2, f.mass / f.rho[j]);
+    });
+    s.ghost_grid.for_each_neighbor(g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
+      add(rik, r2, g.mass / g.rho[k]);
+    });
+    f.lambda[i] = smallest_eigenvalue<D>(M);
+    Mat<D> L;
+    bool invertible = false;
+    M.computeInverseWithCheck(L, invertible, 1e-8);
+    // ñ = −L Σ ∇W V: the kernel-gradient sum points into the fluid, its negative outwards.
+    const Vec<D> nt = invertible ? Vec<D>(-L * sum_grad) : Vec<D>(-sum_grad);
+    const double norm = nt.norm();
+    f.normal[i] = norm > 1e-12 ? Vec<D>(nt / norm) : Vec<D>::Zero();
+  }
+}
+
+template <int D>
+SurfaceStats classify_free_surface(State<D>& s, const SurfaceParams& p) {
+  auto& f = s.fluid;
+  const auto& g = s.ghosts;
+  const double h = s.params.h;
+  const std::size_t n = f.size();
+  f.surface.resize(n);
+  constexpr auto surface = static_cast<std::uint8_t>(SurfaceKind::surface);
+  constexpr auto region = static_cast<std::uint8_t>(SurfaceKind::region);
+  constexpr auto interior = static_cast<std::uint8_t>(SurfaceKind::interior);
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double lam = f.lambda[i];
+    if (lam <= p.lambda_surface) { f.surface[i] = surface; continue; }
+    if (lam > p.lambda_interior) { f.surface[i] = interior; continue; }
+    const Vec<D> ni = f.normal[i];
+    if (ni.squaredNorm() == 0.0) { f.surface[i] = surface; continue; }
+    // Scan region: any neighbour inside it means the particle is covered, not on the surface.
+    bool covered = false;
+    auto scan = [&](const Vec<D>& rij, double r2) {
+      if (covered || r2 == 0.0) return;
+      const Vec<D> d = rij - h * ni;  // r_j − T
+      if (r2 >= 2.0 * h * h) {
+        covered = d.squaredNorm() < h * h;
+      } else {
+        const double along = ni.dot(d);
+        covered = std::abs(along) + (d - along * ni).norm() < h;
+      }
+    };
+    s.fluid_grid.for_each_neighbor(f.pos, f.pos[i], [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+      if (j != i) scan(rij, r2);
+    });
+    if (!covered)
+      s.ghost_grid.for_each_neighbor(g.pos, f.pos[i], [&](std::uint32_t, const Vec<D>& rik, double r2) { scan(rik, r2); });
+    f.surface[i] = covered ? interior : surface;
+  }
+
+  // The free-surface region: within 2h (one kernel support) of a surface particle.
+  std::vector<std::uint8_t> near(n, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (f.surface[i] == surface) continue;
+    bool found = false;
+    s.fluid_grid.for_each_neighbor(f.pos, f.pos[i], [&](std::uint32_t j, const Vec<D>&, double) {
+      found = found || f.surface[j] == surface;
+    });
+    near[i] = found ? 1 : 0;
+  }
+  SurfaceStats st;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (f.surface[i] == surface) ++st.surface;
+    else if (near[i]) { f.surface[i] = region; ++st.region; }
+  }
+  return st;
+}
+
+template double smallest_eigenvalue<2>(const Mat<2>&);
+template double smallest_eigenvalue<3>(const Mat<3>&);
+template void renormalization_eigenvalues<2>(State<2>&);
+template void renormalization_eigenvalues<3>(State<3>&);
+template SurfaceStats classify_free_surface<2>(State<2>&, const SurfaceParams&);
+template SurfaceStats classify_free_surface<3>(State<3>&, const SurfaceParams&);
+
+}  // namespace dp

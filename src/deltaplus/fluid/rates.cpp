@@ -1,0 +1,108 @@
+#include "deltaplus/fluid/rates.hpp"
+
+#include <cmath>
+
+namespace dp {
+
+template <int D>
+void update_pressure(State<D>& s) {
+  auto& f = s.fluid;
+  const auto& par = s.params;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < f.size(); ++i) f.p[i] = par.pressure(f.rho[i]);
+}
+
+template <int D>
+std::size_t renormalized_density_gradient(const State<D>& s, VecField<D>& grad_rho) {
+  const auto& f = s.fluid;
+  const auto& kernel = s.params.kernel;
+  const std::size_t n = f.size();
+  grad_rho.resize(n);
+  std::size_t singular = 0;
+#pragma omp parallel for schedule(static) reduction(+ : singular)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec<D> xi = f.pos[i];
+    const double rhoi = f.rho[i];
+    Mat<D> M = Mat<D>::Zero();
+    Vec<D> g = Vec<D>::Zero();
+    s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+      if (j == i) return;
+      const double FV = kernel.grad_factor(std::sqrt(r2)) * f.mass / f.rho[j];  // ∇_iW_ij V_j = FV r_ij
+      M.noalias() += (FV * rij) * rij.transpose();
+      g += (f.rho[j] - rhoi) * FV * rij;
+    });
+    Mat<D> L;
+    bool invertible = false;
+    M.computeInverseWithCheck(L, invertible, 1e-3);
+    if (invertible) {
+      grad_rho[i] = L * g;
+    } else {
+      grad_rho[i] = g;
+      ++singular;
+    }
+  }
+  return singular;
+}
+
+template <int D>
+void fluid_rates(State<D>& s, const VecField<D>& grad_rho) {
+  auto& f = s.fluid;
+  const auto& g = s.ghosts;
+  const auto& par = s.params;
+  const auto& kernel = par.kernel;
+  const double m = f.mass;
+  const double diffusion = par.delta * par.h * par.c0;  // δ h c0
+  const bool use_diffusion = par.delta > 0.0;
+  const double K_mu = par.K_mu;
+  const std::size_t n = f.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec<D> xi = f.pos[i], ui = f.vel[i];
+    const double rhoi = f.rho[i], pi = f.p[i];
+    // TIC (Sun et al. 2018): p_j − p_i for particles in tension away from the free surface.
+    const bool tensile = par.tic && pi < 0.0 && f.surface[i] == static_cast<std::uint8_t>(SurfaceKind::interior);
+    const Vec<D> gri = use_diffusion ? grad_rho[i] : Vec<D>::Zero();
+    double div = 0.0;     // Σ (u_j − u_i)·∇_iW_ij V_j
+    double diff = 0.0;    // Σ ψ_ij F V_j
+    Vec<D> press = Vec<D>::Zero();  // Σ F_ij ∇_iW_ij V_j
+    Vec<D> visc = Vec<D>::Zero();   // Σ π_ij ∇_iW_ij V_j
+
+    s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+      if (j == i) return;
+      const double F = kernel.grad_factor(std::sqrt(r2));
+      const double Vj = m / f.rho[j];
+      const Vec<D> gradW = F * rij;  // ∇_iW_ij
+      const Vec<D> uij = f.vel[j] - ui;
+      div += uij.dot(gradW) * Vj;
+      if (use_diffusion) {
+        // ψ_ij = 2(ρ_j − ρ_i) − (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·r_ij; r_ij·∇_iW_ij / r² = F.
+        const double psi = 2.0 * (f.rho[j] - rhoi) - (gri + grad_rho[j]).dot(rij);
+        diff += psi * F * Vj;
+      }
+      const double Fij = tensile ? f.p[j] - pi : f.p[j] + pi;
+      press += Fij * Vj * gradW;
+      visc += (uij.dot(rij) / r2) * Vj * gradW;  // π_ij ∇_iW_ij V_j
+    });
+
+    s.ghost_grid.for_each_neighbor(g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
+      const double F = kernel.grad_factor(std::sqrt(r2));
+      const double Vk = g.mass / g.rho[k];
+      const Vec<D> gradW = F * rik;
+      div += (g.wall_vel[k] - ui).dot(gradW) * Vk;
+      press += (g.p[k] + pi) * Vk * gradW;  // always p_i + p_g at walls (momentum balance)
+      if (g.no_slip[k]) visc += ((g.visc_vel[k] - ui).dot(rik) / r2) * Vk * gradW;
+    });
+
+    f.drho[i] = -rhoi * div + diffusion * diff;
+    f.acc[i] = -press / rhoi + par.gravity + (K_mu / rhoi) * visc;
+  }
+}
+
+template void update_pressure<2>(State<2>&);
+template void update_pressure<3>(State<3>&);
+template std::size_t renormalized_density_gradient<2>(const State<2>&, VecField<2>&);
+template std::size_t renormalized_density_gradient<3>(const State<3>&, VecField<3>&);
+template void fluid_rates<2>(State<2>&, const VecField<2>&);
+template void fluid_rates<3>(State<3>&, const VecField<3>&);
+
+}  // namespace dp

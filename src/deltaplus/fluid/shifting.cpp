@@ -1,0 +1,90 @@
+#include "deltaplus/fluid/shifting.hpp"
+
+#include <cmath>
+
+#include "deltaplus/core/parallel.hpp"
+
+namespace dp {
+
+template <int D>
+ShiftStats apply_shifting(State<D>& s, const ShiftParams& p, double u_max) {
+  auto& f = s.fluid;
+  const auto& g = s.ghosts;
+  const auto& par = s.params;
+  const auto& kernel = par.kernel;
+  const std::size_t n = f.size();
+  const double dx = par.dx;
+  // CFL·Ma·(2h)² with CFL·Ma = Δt U_max / (2Δx) (formulation.md: keeps the scaling when h/Δx changes).
+  const double coeff = s.dt * u_max / (2.0 * dx) * 4.0 * par.h * par.h;
+  const double W_dx = kernel.W(dx);
+  const double cap = p.max_shift * dx;
+  constexpr auto interior = static_cast<std::uint8_t>(SurfaceKind::interior);
+
+  VecField<D> shift(n, Vec<D>::Zero());
+  std::size_t capped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : capped)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec<D> xi = f.pos[i];
+    const double rhoi = f.rho[i];
+    Vec<D> sum = Vec<D>::Zero();
+    auto add = [&](const Vec<D>& rij, double r2, double mj, double rhoj) {
+      const double r = std::sqrt(r2);
+      const double ratio = kernel.W(r) / W_dx;
+      sum += (1.0 + p.R * std::pow(ratio, p.n)) * kernel.grad_factor(r) * mj / (rhoi + rhoj) * rij;
+    };
+    s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+      if (j != i) add(rij, r2, f.mass, f.rho[j]);
+    });
+    s.ghost_grid.for_each_neighbor(g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
+      add(rik, r2, g.mass, g.rho[k]);
+    });
+    Vec<D> dr = -coeff * sum;
+
+    if (f.surface[i] != interior) {
+      if (f.lambda[i] < p.lambda_tangential) {
+        dr.setZero();
+      } else {
+        // Normal from the renormalized λ-gradient over fluid neighbours (Sun et al. 2017).
+        Mat<D> M = Mat<D>::Zero();
+        Vec<D> gl = Vec<D>::Zero();
+        s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+          if (j == i) return;
+          const Vec<D> gradV = kernel.grad_factor(std::sqrt(r2)) * (f.mass / f.rho[j]) * rij;
+          M.noalias() += rij * gradV.transpose();
+          gl += (f.lambda[j] - f.lambda[i]) * gradV;
+        });
+        Mat<D> L;
+        bool invertible = false;
+        M.computeInverseWithCheck(L, invertible, 1e-8);
+        const Vec<D> grad_lambda = invertible ? Vec<D>(L * gl) : gl;
+        const double gn = grad_lambda.norm();
+        // ⟨∇λ⟩ points into the fluid: the outward normal is its opposite.
+        const Vec<D> nrm = gn > 1e-12 ? Vec<D>(-grad_lambda / gn) : f.normal[i];
+        f.normal[i] = nrm;
+        dr -= nrm * nrm.dot(dr);
+      }
+    }
+    const double len = dr.norm();
+    if (len > cap) {
+      dr *= cap / len;
+      ++capped;
+    }
+    shift[i] = dr;
+  }
+
+  ShiftStats st;
+  st.capped = capped;
+  st.max_shift = parallel_max(n, [&](std::size_t i) { return shift[i].norm(); }) / dx;
+  st.mean_shift = deterministic_sum(n, [&](std::size_t i) { return shift[i].norm(); }) / (static_cast<double>(n) * dx);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    f.pos[i] += shift[i];
+    f.shift[i] = shift[i];
+  }
+  return st;
+}
+
+template ShiftStats apply_shifting<2>(State<2>&, const ShiftParams&, double);
+template ShiftStats apply_shifting<3>(State<3>&, const ShiftParams&, double);
+
+}  // namespace dp

@@ -1,0 +1,101 @@
+#include "deltaplus/sim/diagnostics.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "deltaplus/core/parallel.hpp"
+
+namespace dp {
+
+template <int D>
+Diagnostics<D> compute_diagnostics(const State<D>& s) {
+  const auto& f = s.fluid;
+  const std::size_t n = f.size();
+  const double m = f.mass, rho0 = s.params.rho0;
+  Diagnostics<D> d;
+  d.kinetic_energy = deterministic_sum(n, [&](std::size_t i) { return 0.5 * m * f.vel[i].squaredNorm(); });
+  d.potential_energy = deterministic_sum(n, [&](std::size_t i) { return -m * s.params.gravity.dot(f.pos[i]); });
+  d.total_mass = m * static_cast<double>(n);
+  d.fluid_volume = deterministic_sum(n, [&](std::size_t i) { return m / f.rho[i]; });
+  d.max_speed = parallel_max(n, [&](std::size_t i) { return f.vel[i].norm(); });
+  d.max_density_error = parallel_max(n, [&](std::size_t i) { return std::abs(f.rho[i] - rho0) / rho0; });
+  for (int k = 0; k < D; ++k) d.momentum[k] = deterministic_sum(n, [&](std::size_t i) { return m * f.vel[i][k]; });
+  return d;
+}
+
+template <int D>
+double probe_pressure(const State<D>& s, const Vec<D>& x) {
+  const auto& f = s.fluid;
+  const auto& kernel = s.params.kernel;
+  double sw = 0.0, sp = 0.0;
+  s.fluid_grid.for_each_neighbor(f.pos, x, [&](std::uint32_t j, const Vec<D>&, double r2) {
+    const double wv = kernel.W(std::sqrt(r2)) * f.mass / f.rho[j];
+    sw += wv;
+    sp += f.p[j] * wv;
+  });
+  return sw > 0.0 ? sp / sw : std::numeric_limits<double>::quiet_NaN();
+}
+
+template <int D>
+double gauge_elevation(const State<D>& s, const std::vector<double>& where) {
+  const auto& f = s.fluid;
+  const auto& kernel = s.params.kernel;
+  Vec<D> x;
+  for (int k = 0; k < D - 1; ++k) x[k] = where.at(k);
+  const double step = 0.25 * s.params.dx;
+  const double lo = s.domain.lo[D - 1], hi = s.domain.hi[D - 1];
+  auto kernel_sum = [&](double z) {
+    x[D - 1] = z;
+    double sum = 0.0;
+    s.fluid_grid.for_each_neighbor(f.pos, x, [&](std::uint32_t j, const Vec<D>&, double r2) {
+      sum += kernel.W(std::sqrt(r2)) * f.mass / f.rho[j];
+    });
+    return sum;
+  };
+  // Scan down from the top; refine the crossing by linear interpolation.
+  double prev_z = hi, prev = kernel_sum(hi);
+  if (prev >= 0.5) return hi;
+  for (double z = hi - step; z >= lo - 1e-12; z -= step) {
+    const double v = kernel_sum(z);
+    if (v >= 0.5) return z + (prev_z - z) * (v - 0.5) / (v - prev);
+    prev_z = z;
+    prev = v;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+template <int D>
+std::string check_sanity(const State<D>& s, double max_density_error) {
+  const auto& f = s.fluid;
+  const double rho0 = s.params.rho0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const bool finite = f.pos[i].allFinite() && f.vel[i].allFinite() && std::isfinite(f.rho[i]);
+    auto where = [&] {
+      std::string xs;
+      for (int k = 0; k < D; ++k) xs += fmt::format("{}{:.6g}", k ? ", " : "", f.pos[i][k]);
+      return fmt::format("particle {} at ({})", f.id[i], xs);
+    };
+    if (!finite) return fmt::format("{}: position, velocity or density is not finite", where());
+    for (int k = 0; k < D; ++k)
+      if (!s.domain.periodic[k] && (f.pos[i][k] < s.domain.lo[k] || f.pos[i][k] > s.domain.hi[k]))
+        return fmt::format("{} left the domain [{:.6g}, {:.6g}] on axis {}", where(), s.domain.lo[k], s.domain.hi[k], k);
+    const double err = std::abs(f.rho[i] - rho0) / rho0;
+    if (err > max_density_error)
+      return fmt::format("{}: density {:.6g} is {:.3g}% off ρ0 (guard.max_density_error = {:.3g}%)", where(), f.rho[i],
+                         100 * err, 100 * max_density_error);
+  }
+  return {};
+}
+
+template Diagnostics<2> compute_diagnostics<2>(const State<2>&);
+template Diagnostics<3> compute_diagnostics<3>(const State<3>&);
+template double probe_pressure<2>(const State<2>&, const Vec<2>&);
+template double probe_pressure<3>(const State<3>&, const Vec<3>&);
+template double gauge_elevation<2>(const State<2>&, const std::vector<double>&);
+template double gauge_elevation<3>(const State<3>&, const std::vector<double>&);
+template std::string check_sanity<2>(const State<2>&, double);
+template std::string check_sanity<3>(const State<3>&, double);
+
+}  // namespace dp

@@ -1,0 +1,40 @@
+#pragma once
+// Whole-run quantities (energies, mass, momentum, extremes) and point probes.
+#include <string>
+#include <vector>
+
+#include "deltaplus/sim/state.hpp"
+
+namespace dp {
+
+template <int D>
+struct Diagnostics {
+  double kinetic_energy = 0.0;    ///< Σ ½ m |u|²
+  double potential_energy = 0.0;  ///< −Σ m g·r
+  double total_mass = 0.0;        ///< Σ m
+  double fluid_volume = 0.0;      ///< Σ m/ρ
+  double max_speed = 0.0;
+  double max_density_error = 0.0; ///< max |ρ − ρ0|/ρ0
+  Vec<D> momentum = Vec<D>::Zero();
+};
+
+/// Deterministic (thread-count independent) reductions over the fluid.
+template <int D>
+Diagnostics<D> compute_diagnostics(const State<D>& s);
+
+/// Pressure at x by a Shepard interpolation over fluid neighbours only:
+/// p(x) = Σ_j p_j W V_j / Σ_j W V_j; NaN where no fluid is within the kernel support.
+template <int D>
+double probe_pressure(const State<D>& s, const Vec<D>& x);
+
+/// Free-surface elevation at the horizontal position `where` (D−1 coordinates, the last axis
+/// is vertical): the highest point of the vertical line at which the fluid's kernel sum
+/// Σ_j W V_j reaches ½. NaN where the line meets no fluid.
+template <int D>
+double gauge_elevation(const State<D>& s, const std::vector<double>& where);
+
+/// What an unstable state looks like, or an empty string if the state is sound.
+template <int D>
+std::string check_sanity(const State<D>& s, double max_density_error);
+
+}  // namespace dp

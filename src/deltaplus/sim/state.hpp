@@ -1,0 +1,36 @@
+#pragma once
+// The complete state of a run: particles, ghosts, neighbour grids, time.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "deltaplus/fluid/params.hpp"
+#include "deltaplus/neighbors/cell_grid.hpp"
+#include "deltaplus/particles/particles.hpp"
+
+namespace dp {
+
+struct WallInfo {
+  std::string name;
+  bool no_slip = false;
+  std::size_t ghosts = 0;
+};
+
+template <int D>
+struct State {
+  FluidParams<D> params;
+  Box<D> domain;   ///< where the fluid may be (the case's [domain])
+  Box<D> grid_box; ///< domain ∪ ghosts: what the cell grids cover
+
+  FluidParticles<D> fluid;
+  GhostParticles<D> ghosts;
+  CellGrid<D> fluid_grid, ghost_grid;
+  std::vector<WallInfo> walls;
+
+  double time = 0.0;
+  double dt = 0.0;
+  std::int64_t step = 0;
+  double dt_initial = 0.0;
+};
+
+}  // namespace dp

@@ -1,0 +1,126 @@
+#include "deltaplus/time/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "deltaplus/boundary/ghost_update.hpp"
+#include "deltaplus/core/parallel.hpp"
+#include "deltaplus/time/rk4.hpp"
+
+namespace dp {
+
+template <int D>
+void Integrator<D>::refresh_grids(State<D>& s, bool force_sort) {
+  ScopedTimer t(timers_, Stage::neighbors);
+  const double radius = s.params.kernel.support;
+  const double skin = 0.1 * radius;
+  if (s.fluid_grid.start.empty() || force_sort || s.fluid_grid.needs_rebuild(s.fluid.pos)) {
+    if (s.fluid_grid.start.empty()) s.fluid_grid.setup(s.grid_box, radius, skin);
+    apply_permutation(s.fluid, s.fluid_grid.sort(s.fluid.pos));
+  }
+  if (s.ghost_grid.start.empty()) {
+    s.ghost_grid.setup(s.grid_box, radius, skin);
+    apply_permutation(s.ghosts, s.ghost_grid.sort(s.ghosts.pos));
+  }
+}
+
+template <int D>
+void Integrator<D>::evaluate(State<D>& s) {
+  refresh_grids(s, false);
+  {
+    ScopedTimer t(timers_, Stage::ghosts);
+    update_pressure(s);
+    update_ghosts(s);
+  }
+  if (s.params.delta > 0.0) {
+    ScopedTimer t(timers_, Stage::density_gradient);
+    stats_.singular_L = renormalized_density_gradient(s, ws_.grad_rho);
+  }
+  ScopedTimer t(timers_, Stage::rates);
+  fluid_rates(s, ws_.grad_rho);
+}
+
+template <int D>
+void Integrator<D>::initialise(State<D>& s) {
+  refresh_grids(s, true);
+  evaluate(s);
+  if (control_.detect_surface) {
+    ScopedTimer t(timers_, Stage::free_surface);
+    stats_.surface = detect_free_surface(s, control_.surface);
+    evaluate(s);  // TIC needs the surface flags
+  }
+  s.dt = stable_dt(s);
+  if (s.dt_initial == 0.0) s.dt_initial = s.dt;
+}
+
+template <int D>
+double Integrator<D>::stable_dt(const State<D>& s) const {
+  const auto& f = s.fluid;
+  const auto& par = s.params;
+  const double u_max = parallel_max(f.size(), [&](std::size_t i) { return f.vel[i].norm(); });
+  const double a_max = parallel_max(f.size(), [&](std::size_t i) { return f.acc[i].norm(); });
+  double dt = control_.cfl * par.h / (par.c0 + u_max);
+  if (a_max > 0.0) dt = std::min(dt, 0.25 * std::sqrt(par.h / a_max));
+  if (par.nu > 0.0) dt = std::min(dt, 0.125 * par.h * par.h / par.nu);
+  if (control_.dt_max > 0.0) dt = std::min(dt, control_.dt_max);
+  return dt;
+}
+
+template <int D>
+void Integrator<D>::step(State<D>& s) {
+  auto& f = s.fluid;
+  const std::size_t n0 = f.size();
+  const bool sort_now = s.step % control_.sort_every == 0;
+  if (sort_now) refresh_grids(s, true);
+  {
+    ScopedTimer t(timers_, Stage::integrate);
+    f.pos0 = f.pos;
+    f.vel0 = f.vel;
+    f.rho0 = f.rho;
+    f.pos_sum.assign(n0, Vec<D>::Zero());
+    f.vel_sum.assign(n0, Vec<D>::Zero());
+    f.rho_sum.assign(n0, 0.0);
+  }
+  const double dt = s.dt;
+  const double t0 = s.time;
+  for (int stage = 0; stage < 4; ++stage) {
+    s.time = t0 + rk4::c[stage] * dt;
+    evaluate(s);  // k_stage at the stage state (may re-sort: all arrays move together)
+    ScopedTimer t(timers_, Stage::integrate);
+    const std::size_t n = f.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec<D> k_pos = f.vel[i];  // dr/dt = u, taken before u is updated
+      rk4::stage_update(stage, dt, f.vel0[i], f.acc[i], f.vel_sum[i], f.vel[i]);
+      rk4::stage_update(stage, dt, f.rho0[i], f.drho[i], f.rho_sum[i], f.rho[i]);
+      rk4::stage_update(stage, dt, f.pos0[i], k_pos, f.pos_sum[i], f.pos[i]);
+    }
+  }
+  s.time = t0 + dt;
+  ++s.step;
+  {
+    ScopedTimer t(timers_, Stage::integrate);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < f.size(); ++i) wrap_periodic(s.domain, f.pos[i]);
+    update_pressure(s);
+  }
+
+  if (control_.detect_surface) {
+    refresh_grids(s, false);
+    ScopedTimer t(timers_, Stage::free_surface);
+    stats_.surface = detect_free_surface(s, control_.surface);
+  }
+  if (control_.shifting) {
+    ScopedTimer t(timers_, Stage::shifting);
+    const double u_max = parallel_max(f.size(), [&](std::size_t i) { return f.vel[i].norm(); });
+    stats_.shift = apply_shifting(s, control_.shift, u_max);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < f.size(); ++i) wrap_periodic(s.domain, f.pos[i]);
+  }
+}
+
+template class Integrator<2>;
+template class Integrator<3>;
+
+}  // namespace dp

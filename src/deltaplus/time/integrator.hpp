@@ -1,0 +1,65 @@
+#pragma once
+// Classical four-stage Runge–Kutta on (r, u, ρ) of the fluid (formulation.md, "Time
+// integration"), with the neighbour grids, ghosts and right-hand sides refreshed at every
+// stage, and free-surface detection and particle shifting once per complete step.
+#include <cstddef>
+
+#include "deltaplus/core/timer.hpp"
+#include "deltaplus/fluid/free_surface.hpp"
+#include "deltaplus/fluid/rates.hpp"
+#include "deltaplus/fluid/shifting.hpp"
+#include "deltaplus/sim/state.hpp"
+
+namespace dp {
+
+struct StepControl {
+  double cfl = 1.0;
+  double dt_max = 0.0;  ///< 0: no bound
+  bool shifting = true;
+  bool detect_surface = true;  ///< needed by shifting and by TIC
+  SurfaceParams surface;
+  ShiftParams shift;
+  int sort_every = 20;  ///< re-sort particles by cell at least this often (steps)
+};
+
+struct StepStats {
+  std::size_t singular_L = 0;  ///< particles whose L fell back to the identity (last stage)
+  SurfaceStats surface;
+  ShiftStats shift;
+};
+
+template <int D>
+class Integrator {
+ public:
+  explicit Integrator(StepControl control) : control_(control) {}
+
+  /// Sort the ghosts once, the fluid by cell, evaluate the rates at the initial state and
+  /// classify the free surface.
+  void initialise(State<D>& s);
+
+  /// One RK4 step of size s.dt, then detection and shifting. s.dt must be set
+  /// (stable_dt after initialise / the previous step).
+  void step(State<D>& s);
+
+  /// Δt = min(CFL h/(c0 + U_max), 0.25 sqrt(h/|a|_max), 0.125 h²/ν, dt_max) from the
+  /// current velocities and the last evaluated accelerations.
+  [[nodiscard]] double stable_dt(const State<D>& s) const;
+
+  /// Right-hand sides at the current state (grids refreshed if particles moved too far).
+  void evaluate(State<D>& s);
+
+  /// Bring the cell grids up to date with the positions (re-sorting the fluid if needed).
+  void refresh_grids(State<D>& s, bool force_sort);
+
+  [[nodiscard]] const StepStats& stats() const { return stats_; }
+  [[nodiscard]] StageTimers& timers() { return timers_; }
+  [[nodiscard]] const StepControl& control() const { return control_; }
+
+ private:
+  StepControl control_;
+  RateWorkspace<D> ws_;
+  StepStats stats_;
+  StageTimers timers_;
+};
+
+}  // namespace dp
