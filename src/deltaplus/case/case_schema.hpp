@@ -1,0 +1,55 @@
+#pragma once
+// The vocabulary of a case file: the tables, their keys and the allowed words of each enum.
+// Shared by the reader (unknown-key checks, suggestions) and the writer; docs/cases.md
+// describes the same lists.
+#include <string_view>
+#include <vector>
+
+namespace dp::schema {
+
+using Names = std::vector<std::string_view>;
+
+struct Table {
+  std::string_view name;
+  bool is_list;  ///< an array of tables ([[fluid]]) rather than one table
+  Names keys;
+};
+
+inline const std::vector<Table>& tables() {
+  static const std::vector<Table> all = {
+      {"case", false, {"name", "description", "dimension"}},
+      {"domain", false, {"min", "max", "periodic"}},
+      {"resolution", false, {"dx", "h_over_dx", "origin"}},
+      {"physics", false,
+       {"rho0", "c0", "nu", "alpha", "delta", "gravity", "background_pressure", "tic",
+        "ghost_pressure_clamp"}},
+      {"time", false, {"end", "cfl", "dt_max", "output_interval", "probe_interval"}},
+      {"shifting", false,
+       {"mode", "R", "n", "lambda_surface", "lambda_interior", "lambda_tangential", "max_shift"}},
+      {"fluid", true,
+       {"name", "shape", "min", "max", "vertices", "center", "radius", "velocity",
+        "velocity_gradient", "profile", "amplitude", "wavelength", "hydrostatic", "surface"}},
+      {"walls", true, {"name", "shape", "min", "max", "top", "vertices", "velocity", "slip"}},
+      {"probes", true, {"name", "position"}},
+      {"gauges", true, {"name", "position"}},
+      {"output", false, {"vtk", "ghosts", "snapshot_field", "snapshots"}},
+      {"guard", false, {"max_density_error", "min_dt_ratio"}},
+  };
+  return all;
+}
+
+inline const Table& table(std::string_view name) {
+  for (const auto& t : tables())
+    if (t.name == name) return t;
+  return tables().front();  // unreachable for the names used in the reader
+}
+
+inline const Names fluid_shapes = {"box", "polygon", "circle"};
+inline const Names wall_shapes = {"box", "tank", "polygon"};
+inline const Names slips = {"free-slip", "no-slip"};
+inline const Names profiles = {"none", "taylor_green"};
+inline const Names shifting_modes = {"deltaplus", "none"};
+inline const Names snapshot_fields = {"pressure", "velocity", "density", "vorticity"};
+inline const Names snapshot_modes = {"none", "last", "all"};
+
+}  // namespace dp::schema
