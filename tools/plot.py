@@ -4,8 +4,8 @@
     plot.py DIR
 
 writes DIR/diagnostics.png from diagnostics.csv, and DIR/probes.png, DIR/bodies.png from
-probes.csv, bodies.csv where present; prints the files written. Columns sharing a last
-name part (p1_pressure, p2_pressure; kinetic_energy, total_energy) share a panel.
+probes.csv, bodies.csv where present; prints the files written. Related columns share a
+panel (see panels()).
 """
 import argparse
 import math
@@ -15,6 +15,7 @@ import sys
 from collections import OrderedDict
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -23,34 +24,48 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import dpio  # noqa: E402
 
 
-def panels(names):
-    """{panel title: [columns]}: grouped by the part after the last '_', '.' or ':' when
-    several columns share it, else one panel per column."""
-    suffix = {n: re.split(r"[_.:]", n)[-1] for n in names}
-    shared = {s for s in suffix.values() if list(suffix.values()).count(s) > 1}
+TITLES = {"p": "pressure [Pa]", "eta": "free-surface elevation [m]", "dt": "dt [s]"}
+
+
+def panels(names, quantity_first=False):
+    """{panel title: [columns]}. Components share a panel (momentum_x, momentum_y); so do
+    columns of one quantity at several places: probes.csv names them <quantity>_<probe>
+    (p_P1, p_P2), the other series <object>_<quantity> (kinetic_energy, total_energy)."""
+    def key(n):
+        m = re.fullmatch(r"(.+)_[xyz]", n)
+        if m:
+            return m.group(1)
+        parts = re.split(r"[_.:]", n)
+        return parts[0] if quantity_first else parts[-1]
+
+    keys = {n: key(n) for n in names}
+    shared = {k for k in keys.values() if list(keys.values()).count(k) > 1}
     groups = OrderedDict()
     for n in names:
-        groups.setdefault(suffix[n] if suffix[n] in shared else n, []).append(n)
+        groups.setdefault(keys[n] if keys[n] in shared or quantity_first else n, []).append(n)
     return groups
 
 
-def plot_series(csv_path, png_path):
+def plot_series(csv_path, png_path, quantity_first=False):
     data = dpio.read_csv(csv_path)
     names = list(data)
     if len(names) < 2 or len(data[names[0]]) == 0:
         print(f"{csv_path}: no rows to plot", file=sys.stderr)
         return False
     t_name, columns = names[0], names[1:]
-    groups = panels(columns)
+    groups = panels(columns, quantity_first)
     ncols = 1 if len(groups) == 1 else 2 if len(groups) <= 6 else 3
     nrows = math.ceil(len(groups) / ncols)
     fig, axes = plt.subplots(nrows, ncols, figsize=(5.5 * ncols, 2.6 * nrows + 0.6),
-                             sharex=True, squeeze=False)
+                             sharex=True, squeeze=False, layout="constrained")
     t = data[t_name]
     for ax, (title, cols) in zip(axes.flat, groups.items()):
         for c in cols:
             ax.plot(t, data[c], label=c, lw=1.2)
-        ax.set_title(title, fontsize=10)
+        single = f": {cols[0]}" if len(cols) == 1 and cols[0] != title else ""
+        ax.set_title(TITLES.get(title, title) + single, fontsize=10)
+        if not any(np.isfinite(data[c]).any() for c in cols):  # e.g. a probe still dry
+            ax.text(0.5, 0.5, "no finite values", ha="center", va="center", transform=ax.transAxes)
         ax.grid(alpha=0.3)
         if len(cols) > 1:
             ax.legend(fontsize=7, ncol=1 + len(cols) // 8)
@@ -61,7 +76,6 @@ def plot_series(csv_path, png_path):
             ax.set_xlabel(f"{t_name} [s]" if t_name in ("time", "t") else t_name)
             ax.xaxis.set_tick_params(labelbottom=True)
     fig.suptitle(os.path.basename(csv_path))
-    fig.tight_layout()
     fig.savefig(png_path, dpi=110)
     plt.close(fig)
     return True
@@ -77,7 +91,7 @@ def main(argv=None):
         if not os.path.exists(csv):
             continue
         png = os.path.join(args.dir, stem + ".png")
-        if plot_series(csv, png):
+        if plot_series(csv, png, quantity_first=stem == "probes"):
             written.append(png)
             print(png)
     if not written:

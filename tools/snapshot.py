@@ -2,10 +2,11 @@
 """PNG snapshots of a deltaplus run: one field drawn on the particles.
 
     snapshot.py DIR [--field pressure|velocity|density|vorticity|lambda]
-                    [--which last|all] [--out SUBDIR]
+                    [--which last|all] [--out SUBDIR] [--slice x|y|z]
 
 writes DIR/SUBDIR/<field>_NNNNNN.png (SUBDIR: snapshots) for the last or every
-DIR/particles_NNNNNN.vtp. Self-contained (numpy + matplotlib): the deltaplus binary embeds
+DIR/particles_NNNNNN.vtp. Ghosts are grey; in 3D a mid-plane slice one spacing thick is
+drawn (normal y by default: the vertical x-z plane, as gravity is along z in 3D cases). Self-contained (numpy + matplotlib): the deltaplus binary embeds
 this file and runs it from a temporary path. It also holds the one .vtp/.pvd reader of the
 tools; dpio.py imports it from here.
 Exit status: 0 done, 2 bad arguments or no data, 3 numpy or matplotlib missing.
@@ -99,12 +100,12 @@ def particle_spacing(data, fluid):
     return float((extent / max(len(pts), 1)) ** (1.0 / dim)), dim
 
 
-FIELDS = {  # name: (label, unit, colour map)
-    "pressure": ("pressure", "Pa", "viridis"),
-    "velocity": ("velocity magnitude", "m/s", "viridis"),
-    "density": ("density", "kg/m³", "viridis"),
-    "vorticity": ("vorticity", "1/s", "RdBu_r"),
-    "lambda": ("λ (smallest eigenvalue of L⁻¹)", "–", "viridis"),
+FIELDS = {  # name: (label, unit)
+    "pressure": ("pressure", "Pa"),
+    "velocity": ("velocity magnitude", "m/s"),
+    "density": ("density", "kg/m³"),
+    "vorticity": ("vorticity", "1/s"),
+    "lambda": ("λ (smallest eigenvalue of L⁻¹)", "–"),
 }
 
 
@@ -133,68 +134,84 @@ def grid_vorticity(xy, vel, dx):
     return omega[ij[:, 0], ij[:, 1]]
 
 
-def field_values(data, field, fluid, dx):
-    """Values of `field` at the fluid particles and a note for the title."""
+def field_values(data, field, fluid, plane, dim, dx):
+    """(values at the fluid particles, colour-bar label, title note, signed?) of `field`.
+    plane = (a, b): the plotted axes; vorticity is its component along a × b (counter-
+    clockwise positive as drawn), or |ω| where a 3D file holds only the magnitude."""
     arrays = data["arrays"]
+    label = FIELDS[field][0]
     if field == "velocity":
-        return np.linalg.norm(arrays["velocity"][fluid], axis=1), ""
+        return np.linalg.norm(arrays["velocity"][fluid], axis=1), label, "", False
     if field == "vorticity":
-        if "vorticity" in arrays:
-            w = arrays["vorticity"][fluid]
-            return (w[:, 2] if w.ndim == 2 else w), ""  # ω_z: normal to the plotted plane
-        pts = data["points"][fluid][:, :2]
-        vel = arrays["velocity"][fluid][:, :2]
-        return grid_vorticity(pts, vel, dx), " (grid estimate)"
+        if "vorticity" not in arrays:
+            pts, vel = data["points"][fluid][:, plane], arrays["velocity"][fluid][:, plane]
+            return grid_vorticity(pts, vel, dx), label, " (grid estimate)", True
+        w = arrays["vorticity"][fluid]
+        if w.ndim == 2:
+            normal = 3 - sum(plane)
+            return (-1.0 if normal == 1 else 1.0) * w[:, normal], label, "", True  # x × z = −y
+        if dim == 3:
+            return w, "vorticity magnitude", "", False
+        return w, label, "", True
     if field not in arrays:
         raise KeyError(f"the file has no '{field}' array (it has: {', '.join(arrays)})")
-    return np.asarray(arrays[field][fluid], dtype=float), ""
+    return np.asarray(arrays[field][fluid], dtype=float), label, "", False
 
 
-def render(vtp_path, field, out_path, plt):
+def render(vtp_path, field, out_path, plt, slice_normal="y"):
     data = read_vtp(vtp_path)
     pts = data["points"]
     kind = data["arrays"].get("kind", np.zeros(len(pts), np.uint8))
     fluid = kind == 0
     dx, dim = particle_spacing(data, fluid)
     keep = np.ones(len(pts), bool)
-    note = ""
-    if dim == 3:  # a slice through the middle of the fluid, normal to z
-        z = pts[:, 2]
-        z_mid = 0.5 * (z[fluid].min() + z[fluid].max()) if fluid.any() else 0.5 * (z.min() + z.max())
-        keep = np.abs(z - z_mid) < dx
-        note = f", slice z = {z_mid:.4g} m"
-    values, how = field_values(data, field, fluid & keep, dx)
+    plane, note = (0, 1), ""
+    if dim == 3:  # a slice through the middle of the fluid
+        n = "xyz".index(slice_normal)
+        plane = tuple(k for k in range(3) if k != n)
+        c = pts[:, n]
+        mid = 0.5 * (c[fluid].min() + c[fluid].max()) if fluid.any() else 0.5 * (c.min() + c.max())
+        keep = np.abs(c - mid) < dx
+        note = f", slice {slice_normal} = {mid:.4g} m"
+    values, label, how, signed = field_values(data, field, fluid & keep, plane, dim, dx)
     note = how + note
+    unit, cmap = FIELDS[field][1], "RdBu_r" if signed else "viridis"
+    from mpl_toolkits.axes_grid1 import make_axes_locatable
 
-    label, unit, cmap = FIELDS[field]
     fig, ax = plt.subplots(figsize=(8, 6), dpi=120)
-    xy = pts[keep][:, :2]
-    lo, hi = xy.min(axis=0) - dx, xy.max(axis=0) + dx
+    cax = make_axes_locatable(ax).append_axes("right", size="3%", pad=0.1)  # as tall as the plot
+    xy = pts[:, plane]
+    lo, hi = xy[keep].min(axis=0) - dx, xy[keep].max(axis=0) + dx
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    ax.set_xlabel(f"{'xyz'[plane[0]]} [m]")
+    ax.set_ylabel(f"{'xyz'[plane[1]]} [m]")
     fig.canvas.draw()  # fixes the axes box, so that data units convert to points
     side_px = abs(ax.transData.transform((dx, 0))[0] - ax.transData.transform((0, 0))[0])
-    size = max(side_px * 72.0 / fig.dpi, 0.5) ** 2  # square markers of side Δx tile the lattice
+    # Square markers of side Δx tile the lattice; one pixel more hides the seams that
+    # snapping them to the pixel grid would leave.
+    size = ((side_px + 1.0) * 72.0 / fig.dpi) ** 2
 
     for ghost_kind, grey in ((1, "0.7"), (2, "0.45")):  # walls light, bodies darker
         g = (kind == ghost_kind) & keep
         if g.any():
-            ax.scatter(pts[g, 0], pts[g, 1], s=size, marker="s", linewidths=0, color=grey)
+            ax.scatter(xy[g, 0], xy[g, 1], s=size, marker="s", linewidths=0, color=grey)
     if values.size:
         finite = values[np.isfinite(values)]
-        if field == "vorticity":
-            m = np.percentile(np.abs(finite), 99.5) if finite.size else 1.0
-            vmin, vmax = -m or -1.0, m or 1.0
+        if signed:  # symmetric limits, so that white is zero
+            m = np.percentile(np.abs(finite), 99.5) if finite.size else 0.0
+            vmin, vmax = (-m, m) if m > 0 else (-1.0, 1.0)
         else:  # robust limits: a few outliers must not wash out the field
             vmin, vmax = (np.percentile(finite, [0.5, 99.5]) if finite.size else (0.0, 1.0))
             if vmin == vmax:
                 vmin, vmax = vmin - 0.5 * (abs(vmin) or 1.0), vmax + 0.5 * (abs(vmax) or 1.0)
-        sc = ax.scatter(pts[fluid & keep, 0], pts[fluid & keep, 1], c=values, s=size, marker="s",
-                        linewidths=0, cmap=cmap, vmin=vmin, vmax=vmax)
-        fig.colorbar(sc, ax=ax, label=f"{label} [{unit}]", extend="both", shrink=0.85)
+        f = fluid & keep
+        sc = ax.scatter(xy[f, 0], xy[f, 1], c=values, s=size, marker="s", linewidths=0,
+                        cmap=cmap, vmin=vmin, vmax=vmax)
+        fig.colorbar(sc, cax=cax, label=f"{label} [{unit}]", extend="both")
+    else:
+        cax.remove()
     t = data["time"]
     ax.set_title(f"{label}{note}, t = {t:.6g} s" if t is not None else f"{label}{note}")
     fig.savefig(out_path, bbox_inches="tight")
@@ -207,6 +224,9 @@ def main(argv=None):
     ap.add_argument("--field", default="pressure", choices=sorted(FIELDS))
     ap.add_argument("--which", default="last", choices=["last", "all"])
     ap.add_argument("--out", default="snapshots", help="folder for the PNG files, relative to DIR (or absolute)")
+    ap.add_argument("--slice", default="y", choices=["x", "y", "z"],
+                    help="3D: the normal of the mid-plane slice drawn (default y: the x-z plane, "
+                         "vertical when gravity is along z)")
     args = ap.parse_args(argv)
     try:
         import matplotlib
@@ -231,7 +251,7 @@ def main(argv=None):
         number = m.group(1) if m else os.path.splitext(os.path.basename(f))[0]
         out = os.path.join(out_dir, f"{args.field}_{number}.png")
         try:
-            render(f, args.field, out, plt)
+            render(f, args.field, out, plt, args.slice)
         except (KeyError, ValueError, OSError) as e:
             print(f"{f}: {e}", file=sys.stderr)
             return EXIT_USAGE
