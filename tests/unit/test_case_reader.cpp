@@ -114,7 +114,7 @@ TEST(CaseReader, MinimalCaseGetsEveryDefault) {
   EXPECT_EQ(f.name, "fluid0");
   EXPECT_EQ(f.shape, "box");
   EXPECT_EQ(f.velocity, (Vector{0.0, 0.0}));
-  EXPECT_EQ(f.center, (Vector{0.0, 0.0}));
+  EXPECT_EQ(f.center, (Vector{0.5, 0.5}));  // the middle of the box
   EXPECT_EQ(f.velocity_gradient, (std::vector<Vector>{{0.0, 0.0}, {0.0, 0.0}}));
   EXPECT_EQ(f.profile, "none");
   EXPECT_FALSE(f.hydrostatic);

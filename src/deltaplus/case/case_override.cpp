@@ -124,8 +124,9 @@ std::string apply_one(toml::table& root, const std::string& text, const std::str
       }
     }
   } catch (const toml::parse_error& e) {
-    return fmt::format("not a TOML value: {} (strings need quotes: key=\"text\")",
-                       std::string(e.description()));
+    const bool looks_like_text = std::isalpha(static_cast<unsigned char>(value[0]));
+    return fmt::format("not a TOML value: {}{}", std::string(e.description()),
+                       looks_like_text ? " (text with quotes or brackets needs TOML quotes: key=\"text\")" : "");
   }
   return {};
 }

@@ -151,13 +151,29 @@ double top_of(const FluidSpec& f) {
   return top;
 }
 
+/// The middle of a box's or polygon's bounding box.
+Vector middle_of(const FluidSpec& f) {
+  if (f.shape == "box") {
+    Vector mid(f.min.size());
+    for (std::size_t a = 0; a < mid.size(); ++a) mid[a] = 0.5 * (f.min[a] + f.max[a]);
+    return mid;
+  }
+  Vector lo = f.vertices.front(), hi = f.vertices.front();
+  for (const auto& v : f.vertices)
+    for (std::size_t a = 0; a < v.size() && a < lo.size(); ++a) {
+      lo[a] = std::min(lo[a], v[a]);
+      hi[a] = std::max(hi[a], v[a]);
+    }
+  for (std::size_t a = 0; a < lo.size(); ++a) lo[a] = 0.5 * (lo[a] + hi[a]);
+  return lo;
+}
+
 void read_fluid(Section& s, Reader& r, FluidSpec& f) {
   s.only(schema::table("fluid").keys);
   f.src = s.src();
   s.text("name", f.name);
   const bool shape_ok = s.choice("shape", f.shape, schema::fluid_shapes) || !s.get("shape");
   bool geometry_ok = false;
-  f.center.assign(r.dim, 0.0);
   if (shape_ok && f.shape == "box") {
     s.reject("vertices", "does not apply to a box (a box takes min and max)");
     s.reject("radius", "does not apply to a box (a box takes min and max)");
@@ -179,7 +195,10 @@ void read_fluid(Section& s, Reader& r, FluidSpec& f) {
                              s.number("radius", f.radius, positive);
     geometry_ok = have_center && have_radius;
   }
-  if (f.shape != "circle") s.vector("center", f.center, r.dim);
+  // Elsewhere the center is only the origin of velocity_gradient: by default the middle of
+  // the block's bounding box.
+  if (f.shape != "circle" && !s.vector("center", f.center, r.dim) && geometry_ok && !s.get("center"))
+    f.center = middle_of(f);
   f.velocity.assign(r.dim, 0.0);
   s.vector("velocity", f.velocity, r.dim);
   f.velocity_gradient.assign(r.dim, Vector(r.dim, 0.0));

@@ -1,7 +1,7 @@
 #pragma once
-// The vocabulary of a case file: the tables, their keys and the allowed words of each enum.
-// Shared by the reader (unknown-key checks, suggestions) and the writer; docs/cases.md
-// describes the same lists.
+// The vocabulary of a case file: the tables, their keys and the allowed words of each enum,
+// used by the reader for its unknown-key checks and suggestions. docs/cases.md describes
+// the same lists: keep the two together.
 #include <string_view>
 #include <vector>
 
