@@ -413,9 +413,14 @@ std::string builtin_case_text(const std::string& name) {
 
 Case read_case(const std::string& file_or_builtin, const std::vector<std::string>& overrides) {
   std::error_code ec;
-  if (std::filesystem::exists(file_or_builtin, ec)) return read_case_file(file_or_builtin, overrides);
   const auto names = builtin_case_names();
-  if (std::find(names.begin(), names.end(), file_or_builtin) != names.end())
+  const bool builtin = std::find(names.begin(), names.end(), file_or_builtin) != names.end();
+  // A file wins over a built-in case of the same name; a folder does not (output/ folders
+  // are often named after their case).
+  if (std::filesystem::is_regular_file(file_or_builtin, ec) ||
+      (std::filesystem::exists(file_or_builtin, ec) && !builtin))
+    return read_case_file(file_or_builtin, overrides);
+  if (builtin)
     return read_case_text(builtin_case_text(file_or_builtin),
                           fmt::format("<built-in:{}>", file_or_builtin), overrides);
   const bool looks_like_path = file_or_builtin.find('/') != std::string::npos ||
