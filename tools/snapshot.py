@@ -88,13 +88,12 @@ def particle_files(run_dir):
 
 
 def particle_spacing(data, fluid):
-    """Δx from the data: the particle volume m/ρ (m = ρ0 Δx^D is written as ParticleMass),
-    else the bounding box shared out among the particles."""
+    """Δx from the data: the lattice spacing written as ParticleSpacing, else the bounding
+    box shared out among the particles."""
     dim = int(data["field_data"].get("Dimension", [2 if np.ptp(data["points"][:, 2]) == 0 else 3])[0])
-    mass = data["field_data"].get("ParticleMass")
-    rho = data["arrays"].get("density")
-    if mass is not None and rho is not None and fluid.any() and mass[0] > 0:
-        return float((mass[0] / np.median(rho[fluid])) ** (1.0 / dim)), dim
+    spacing = data["field_data"].get("ParticleSpacing")
+    if spacing is not None and spacing[0] > 0:
+        return float(spacing[0]), dim
     pts = data["points"][fluid if fluid.any() else slice(None)][:, :dim]
     extent = np.prod(np.maximum(np.ptp(pts, axis=0), 1e-300))
     return float((extent / max(len(pts), 1)) ** (1.0 / dim)), dim

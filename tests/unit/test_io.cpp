@@ -209,7 +209,7 @@ std::vector<T> block(const std::string& text, const std::string& name) {
 
 template <int D>
 void fill(dp::FluidParticles<D>& f, dp::GhostParticles<D>& g, bool with_surface) {
-  f.mass = 1000.0 * std::pow(0.1, D);
+  f.spacing = 0.1;
   const int nf = 6;
   if (with_surface) {
     f.resize(nf);
@@ -246,7 +246,7 @@ void check_particles_vtp(const fs::path& dir) {
   EXPECT_NE(text.find("NumberOfVerts=\"9\""), std::string::npos);
   EXPECT_NE(text.find("header_type=\"UInt64\""), std::string::npos);
   for (const char* name : {"kind", "id", "velocity", "pressure", "density", "lambda", "surface",
-                           "normal", "shift", "vorticity", "TimeValue", "ParticleMass"})
+                           "normal", "shift", "vorticity", "TimeValue", "ParticleSpacing"})
     EXPECT_NE(text.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
 
   const auto pts = block<double>(text, "Points");

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "deltaplus/core/kernel.hpp"
+#include "deltaplus/core/vec.hpp"
 
 using dp::WendlandC2;
 

@@ -56,36 +56,55 @@ TEST(Operators, RenormalizedGradientExactForLinearField3D) {
   for (std::size_t i = 0; i < s.fluid.size(); ++i) EXPECT_LT((grad[i] - a).norm(), 1e-9);
 }
 
-TEST(Operators, VelocityDivergenceAndViscousLaplacian) {
-  // Periodic box, u = (U sin 2πy, 0) + (0, V sin 2πx)... checked per term:
-  // continuity: Dρ/Dt = −ρ ∇·u for u = (U sin 2πx, 0); momentum: ν ∇²u for u = (U sin 2πy, 0).
-  Case c = box_case(2, 1.0, 0.02, false, true);
+namespace {
+
+/// Max errors of the continuity rate against −ρ∇·u for u = (U sin 2πx, 0) and of the viscous
+/// acceleration against ν∇²u for u = (U sin 2πy, 0), relative to the fields' amplitudes.
+std::pair<double, double> divergence_and_laplacian_errors(double dx) {
+  Case c = box_case(2, 1.0, dx, false, true);
   c.physics.nu = 0.01;
   c.physics.delta = 0.0;
   c.physics.tic = false;
   auto s = built_state<2>(c);
-  const double U = 0.5;
-  for (std::size_t i = 0; i < s.fluid.size(); ++i) s.fluid.vel[i] = Vec<2>(U * std::sin(2 * pi * s.fluid.pos[i].x()), 0.0);
+  const double U = 0.5, nu = c.physics.nu;
+  auto& f = s.fluid;
+  for (std::size_t i = 0; i < f.size(); ++i) f.vel[i] = Vec<2>(U * std::sin(2 * pi * f.pos[i].x()), 0.0);
   update_pressure(s);
   VecField<2> none;
   fluid_rates(s, none);
-  double err = 0.0, scale = 2 * pi * U * 1000.0;
-  for (std::size_t i = 0; i < s.fluid.size(); ++i) {
-    const double expect = -s.fluid.rho[i] * 2 * pi * U * std::cos(2 * pi * s.fluid.pos[i].x());
-    err = std::max(err, std::abs(s.fluid.drho[i] - expect));
+  double div_err = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double expect = -f.rho[i] * 2 * pi * U * std::cos(2 * pi * f.pos[i].x());
+    div_err = std::max(div_err, std::abs(f.drho[i] - expect) / (1000.0 * 2 * pi * U));
   }
-  EXPECT_LT(err / scale, 0.01);
-
-  for (std::size_t i = 0; i < s.fluid.size(); ++i) s.fluid.vel[i] = Vec<2>(U * std::sin(2 * pi * s.fluid.pos[i].y()), 0.0);
+  for (std::size_t i = 0; i < f.size(); ++i) f.vel[i] = Vec<2>(U * std::sin(2 * pi * f.pos[i].y()), 0.0);
   fluid_rates(s, none);
-  double verr = 0.0;
-  const double vscale = c.physics.nu * 4 * pi * pi * U;
-  for (std::size_t i = 0; i < s.fluid.size(); ++i) {
-    const double expect = -c.physics.nu * 4 * pi * pi * U * std::sin(2 * pi * s.fluid.pos[i].y());
-    verr = std::max(verr, std::abs(s.fluid.acc[i].x() - expect));
-    EXPECT_NEAR(s.fluid.acc[i].y(), 0.0, 1e-3 * vscale);
+  const double scale = nu * 4 * pi * pi * U;
+  double lap_err = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double expect = -scale * std::sin(2 * pi * f.pos[i].y());
+    lap_err = std::max(lap_err, std::abs(f.acc[i].x() - expect) / scale);
+    EXPECT_NEAR(f.acc[i].y(), 0.0, 1e-6 * scale);
   }
-  EXPECT_LT(verr / vscale, 0.02);
+  return {div_err, lap_err};
+}
+
+}  // namespace
+
+TEST(Operators, VelocityDivergenceAndViscousLaplacianConverge) {
+  // Periodic box, so no boundary effects: the errors are the kernel's O(h²) truncation.
+  const auto [div1, lap1] = divergence_and_laplacian_errors(0.02);
+  const auto [div2, lap2] = divergence_and_laplacian_errors(0.01);
+  EXPECT_LT(div1, 0.01);
+  EXPECT_LT(div2, 0.004);
+  EXPECT_GT(div1 / div2, 2.5) << "the divergence should converge (observed order ≈ 1.7 on the lattice)";
+  // At fixed h/Δx the viscous term carries the square lattice's fourth-moment anisotropy:
+  // 4 Σ x²y² F/r² V = 0.959 instead of 1 for h = 2Δx (4 % low for a shear along an axis),
+  // whatever Δx is. Particle distributions off the lattice are more isotropic.
+  EXPECT_LT(lap1, 0.05);
+  EXPECT_LT(lap2, 0.05);
+  RecordProperty("div_errors", std::to_string(div1) + " " + std::to_string(div2));
+  RecordProperty("laplacian_errors", std::to_string(lap1) + " " + std::to_string(lap2));
 }
 
 TEST(Operators, DeltaDiffusionVanishesForLinearDensity) {

@@ -188,7 +188,7 @@ State<D> build_state(const Case& c) {
   for (const auto& w : c.walls) walls.push_back(wall_geometry<D>(w, support));
   std::map<Index, std::size_t> ghost_site;
   auto& g = s.ghosts;
-  g.mass = s.params.rho0 * std::pow(dx, D);
+  g.volume = std::pow(dx, D);
   for (std::size_t wi = 0; wi < walls.size(); ++wi) {
     const auto& wg = walls[wi];
     WallInfo info{c.walls[wi].name.empty() ? fmt::format("wall{}", wi) : c.walls[wi].name,
@@ -214,7 +214,7 @@ State<D> build_state(const Case& c) {
 
   // Fluid: lattice points inside each block; overlapping blocks share a site once.
   auto& f = s.fluid;
-  f.mass = s.params.rho0 * std::pow(dx, D);
+  f.spacing = dx;
   std::map<Index, std::size_t> fluid_site;
   for (std::size_t bi = 0; bi < c.fluids.size(); ++bi) {
     const auto& spec = c.fluids[bi];
@@ -257,7 +257,13 @@ State<D> build_state(const Case& c) {
 
   const std::size_t n = f.pos.size();
   f.p.resize(n);
-  for (std::size_t i = 0; i < n; ++i) f.p[i] = s.params.pressure(f.rho[i]);
+  f.mass.resize(n);
+  f.vol.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    f.p[i] = s.params.pressure(f.rho[i]);
+    f.mass[i] = f.rho[i] * std::pow(dx, D);
+    f.vol[i] = std::pow(dx, D);
+  }
   f.drho.assign(n, 0.0);
   f.acc.assign(n, Vec<D>::Zero());
   f.lambda.assign(n, 1.0);

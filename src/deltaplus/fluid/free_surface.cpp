@@ -37,10 +37,10 @@ void renormalization_eigenvalues(State<D>& s) {
       sum_grad += gradV;
     };
     s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
-      if (j != i) add(rij, r2, f.mass / f.rho[j]);
+      if (j != i) add(rij, r2, f.vol[j]);
     });
     s.ghost_grid.for_each_neighbor(g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
-      add(rik, r2, g.mass / g.rho[k]);
+      add(rik, r2, g.volume);
     });
     f.lambda[i] = smallest_eigenvalue<D>(M);
     Mat<D> L;

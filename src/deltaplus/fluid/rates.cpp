@@ -9,7 +9,10 @@ void update_pressure(State<D>& s) {
   auto& f = s.fluid;
   const auto& par = s.params;
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < f.size(); ++i) f.p[i] = par.pressure(f.rho[i]);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    f.p[i] = par.pressure(f.rho[i]);
+    f.vol[i] = f.mass[i] / f.rho[i];
+  }
 }
 
 template <int D>
@@ -27,7 +30,7 @@ std::size_t renormalized_density_gradient(const State<D>& s, VecField<D>& grad_r
     Vec<D> g = Vec<D>::Zero();
     s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j == i) return;
-      const double FV = kernel.grad_factor(std::sqrt(r2)) * f.mass / f.rho[j];  // ∇_iW_ij V_j = FV r_ij
+      const double FV = kernel.grad_factor(std::sqrt(r2)) * f.vol[j];  // ∇_iW_ij V_j = FV r_ij
       M.noalias() += (FV * rij) * rij.transpose();
       g += (f.rho[j] - rhoi) * FV * rij;
     });
@@ -50,7 +53,6 @@ void fluid_rates(State<D>& s, const VecField<D>& grad_rho) {
   const auto& g = s.ghosts;
   const auto& par = s.params;
   const auto& kernel = par.kernel;
-  const double m = f.mass;
   const double diffusion = par.delta * par.h * par.c0;  // δ h c0
   const bool use_diffusion = par.delta > 0.0;
   const double K_mu = par.K_mu;
@@ -70,7 +72,7 @@ void fluid_rates(State<D>& s, const VecField<D>& grad_rho) {
     s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j == i) return;
       const double F = kernel.grad_factor(std::sqrt(r2));
-      const double Vj = m / f.rho[j];
+      const double Vj = f.vol[j];
       const Vec<D> gradW = F * rij;  // ∇_iW_ij
       const Vec<D> uij = f.vel[j] - ui;
       div += uij.dot(gradW) * Vj;
@@ -86,7 +88,7 @@ void fluid_rates(State<D>& s, const VecField<D>& grad_rho) {
 
     s.ghost_grid.for_each_neighbor(g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
       const double F = kernel.grad_factor(std::sqrt(r2));
-      const double Vk = g.mass / g.rho[k];
+      const double Vk = g.volume;
       const Vec<D> gradW = F * rik;
       div += (g.wall_vel[k] - ui).dot(gradW) * Vk;
       press += (g.p[k] + pi) * Vk * gradW;  // always p_i + p_g at walls (momentum balance)

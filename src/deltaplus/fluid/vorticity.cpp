@@ -15,7 +15,7 @@ ScalarField vorticity(const State<D>& s) {
     Mat<D> G = Mat<D>::Zero();  // Σ (u_j − u_i) ⊗ ∇_iW_ij V_j
     s.fluid_grid.for_each_neighbor(f.pos, f.pos[i], [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j == i) return;
-      const Vec<D> gradV = kernel.grad_factor(std::sqrt(r2)) * (f.mass / f.rho[j]) * rij;
+      const Vec<D> gradV = kernel.grad_factor(std::sqrt(r2)) * f.vol[j] * rij;
       M.noalias() += rij * gradV.transpose();
       G.noalias() += (f.vel[j] - f.vel[i]) * gradV.transpose();
     });

@@ -230,7 +230,7 @@ void write_particles_vtp(const std::filesystem::path& path, const FluidParticles
     arrays.push_back(std::move(padded));
   }
 
-  const std::vector<VtkArray> field_data{{"ParticleMass", 1, std::vector<double>{fluid.mass}},
+  const std::vector<VtkArray> field_data{{"ParticleSpacing", 1, std::vector<double>{fluid.spacing}},
                                          {"Dimension", 1, std::vector<std::int32_t>{D}}};
   write_vtp(path, points, arrays, time, field_data);
 }

@@ -19,10 +19,14 @@ enum class SurfaceKind : std::uint8_t {
 
 template <int D>
 struct FluidParticles {
-  double mass = 0.0;  ///< m = ρ0 Δx^D, the same for every particle and constant in time
+  double spacing = 0.0;  ///< the lattice spacing Δx the particles were laid on
 
   VecField<D> pos, vel;
   ScalarField rho, p;
+  /// m_i = ρ_i(0) Δx^D: constant in time; each lattice cell's mass at its initial density, so
+  /// that the volumes V_i = m_i/ρ_i start equal to the lattice cell Δx^D (see docs/theory.md).
+  ScalarField mass;
+  ScalarField vol;  ///< V_i = m_i / ρ_i, refreshed with the pressure at every evaluation
   std::vector<std::int64_t> id;  ///< stable identity across reorderings
 
   // Right-hand sides of the last evaluation: Dρ/Dt and Du/Dt.
@@ -43,7 +47,7 @@ struct FluidParticles {
 
   template <class F>
   void for_each_array(F&& f) {
-    f(pos); f(vel); f(rho); f(p); f(id); f(drho); f(acc);
+    f(pos); f(vel); f(rho); f(p); f(mass); f(vol); f(id); f(drho); f(acc);
     f(pos0); f(vel0); f(pos_sum); f(vel_sum); f(rho0); f(rho_sum);
     f(lambda); f(surface); f(normal); f(shift);
   }
@@ -58,7 +62,7 @@ struct FluidParticles {
 /// body index = −owner − 1).
 template <int D>
 struct GhostParticles {
-  double mass = 0.0;  ///< ρ0 Δx^D: ghosts sit on the fluid lattice
+  double volume = 0.0;  ///< V_g = Δx^D: ghosts sit, fixed, on the fluid lattice
 
   VecField<D> pos;
   VecField<D> wall_vel;     ///< velocity of the wall at the ghost (continuity term, no-slip)

@@ -13,15 +13,15 @@ template <int D>
 Diagnostics<D> compute_diagnostics(const State<D>& s) {
   const auto& f = s.fluid;
   const std::size_t n = f.size();
-  const double m = f.mass, rho0 = s.params.rho0;
+  const double rho0 = s.params.rho0;
   Diagnostics<D> d;
-  d.kinetic_energy = deterministic_sum(n, [&](std::size_t i) { return 0.5 * m * f.vel[i].squaredNorm(); });
-  d.potential_energy = deterministic_sum(n, [&](std::size_t i) { return -m * s.params.gravity.dot(f.pos[i]); });
-  d.total_mass = m * static_cast<double>(n);
-  d.fluid_volume = deterministic_sum(n, [&](std::size_t i) { return m / f.rho[i]; });
+  d.kinetic_energy = deterministic_sum(n, [&](std::size_t i) { return 0.5 * f.mass[i] * f.vel[i].squaredNorm(); });
+  d.potential_energy = deterministic_sum(n, [&](std::size_t i) { return -f.mass[i] * s.params.gravity.dot(f.pos[i]); });
+  d.total_mass = deterministic_sum(n, [&](std::size_t i) { return f.mass[i]; });
+  d.fluid_volume = deterministic_sum(n, [&](std::size_t i) { return f.mass[i] / f.rho[i]; });
   d.max_speed = parallel_max(n, [&](std::size_t i) { return f.vel[i].norm(); });
   d.max_density_error = parallel_max(n, [&](std::size_t i) { return std::abs(f.rho[i] - rho0) / rho0; });
-  for (int k = 0; k < D; ++k) d.momentum[k] = deterministic_sum(n, [&](std::size_t i) { return m * f.vel[i][k]; });
+  for (int k = 0; k < D; ++k) d.momentum[k] = deterministic_sum(n, [&](std::size_t i) { return f.mass[i] * f.vel[i][k]; });
   return d;
 }
 
@@ -31,7 +31,7 @@ double probe_pressure(const State<D>& s, const Vec<D>& x) {
   const auto& kernel = s.params.kernel;
   double sw = 0.0, sp = 0.0;
   s.fluid_grid.for_each_neighbor(f.pos, x, [&](std::uint32_t j, const Vec<D>&, double r2) {
-    const double wv = kernel.W(std::sqrt(r2)) * f.mass / f.rho[j];
+    const double wv = kernel.W(std::sqrt(r2)) * f.vol[j];
     sw += wv;
     sp += f.p[j] * wv;
   });
@@ -50,7 +50,7 @@ double gauge_elevation(const State<D>& s, const std::vector<double>& where) {
     x[D - 1] = z;
     double sum = 0.0;
     s.fluid_grid.for_each_neighbor(f.pos, x, [&](std::uint32_t j, const Vec<D>&, double r2) {
-      sum += kernel.W(std::sqrt(r2)) * f.mass / f.rho[j];
+      sum += kernel.W(std::sqrt(r2)) * f.vol[j];
     });
     return sum;
   };
