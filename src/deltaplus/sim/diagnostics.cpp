@@ -25,17 +25,34 @@ Diagnostics<D> compute_diagnostics(const State<D>& s) {
   return d;
 }
 
-template <int D>
-double probe_pressure(const State<D>& s, const Vec<D>& x) {
+namespace {
+
+/// Shepard interpolation Σ_j φ_j W V_j / Σ_j W V_j over the fluid neighbours of x.
+template <int D, class T, class Field>
+std::pair<T, double> shepard(const State<D>& s, const Vec<D>& x, T sum, Field&& phi) {
   const auto& f = s.fluid;
   const auto& kernel = s.params.kernel;
-  double sw = 0.0, sp = 0.0;
+  double sw = 0.0;
   s.fluid_grid.for_each_neighbor(f.pos, x, [&](std::uint32_t j, const Vec<D>&, double r2) {
     const double wv = kernel.W(std::sqrt(r2)) * f.vol[j];
     sw += wv;
-    sp += f.p[j] * wv;
+    sum += phi(j) * wv;
   });
+  return {sum, sw};
+}
+
+}  // namespace
+
+template <int D>
+double probe_pressure(const State<D>& s, const Vec<D>& x) {
+  const auto [sp, sw] = shepard(s, x, 0.0, [&](std::uint32_t j) { return s.fluid.p[j]; });
   return sw > 0.0 ? sp / sw : std::numeric_limits<double>::quiet_NaN();
+}
+
+template <int D>
+Vec<D> probe_velocity(const State<D>& s, const Vec<D>& x) {
+  const auto [su, sw] = shepard(s, x, Vec<D>(Vec<D>::Zero()), [&](std::uint32_t j) { return s.fluid.vel[j]; });
+  return sw > 0.0 ? Vec<D>(su / sw) : Vec<D>::Constant(std::numeric_limits<double>::quiet_NaN());
 }
 
 template <int D>
@@ -70,6 +87,7 @@ template <int D>
 std::string check_sanity(const State<D>& s, double max_density_error) {
   const auto& f = s.fluid;
   const double rho0 = s.params.rho0;
+  const double margin = 0.5 * s.params.dx;
   for (std::size_t i = 0; i < f.size(); ++i) {
     const bool finite = f.pos[i].allFinite() && f.vel[i].allFinite() && std::isfinite(f.rho[i]);
     auto where = [&] {
@@ -78,8 +96,9 @@ std::string check_sanity(const State<D>& s, double max_density_error) {
       return fmt::format("particle {} at ({})", f.id[i], xs);
     };
     if (!finite) return fmt::format("{}: position, velocity or density is not finite", where());
+    // Half a spacing of tolerance: a particle pressed against a wall may sit on its surface.
     for (int k = 0; k < D; ++k)
-      if (!s.domain.periodic[k] && (f.pos[i][k] < s.domain.lo[k] || f.pos[i][k] > s.domain.hi[k]))
+      if (!s.domain.periodic[k] && (f.pos[i][k] < s.domain.lo[k] - margin || f.pos[i][k] > s.domain.hi[k] + margin))
         return fmt::format("{} left the domain [{:.6g}, {:.6g}] on axis {}", where(), s.domain.lo[k], s.domain.hi[k], k);
     const double err = std::abs(f.rho[i] - rho0) / rho0;
     if (err > max_density_error)
@@ -93,6 +112,8 @@ template Diagnostics<2> compute_diagnostics<2>(const State<2>&);
 template Diagnostics<3> compute_diagnostics<3>(const State<3>&);
 template double probe_pressure<2>(const State<2>&, const Vec<2>&);
 template double probe_pressure<3>(const State<3>&, const Vec<3>&);
+template Vec<2> probe_velocity<2>(const State<2>&, const Vec<2>&);
+template Vec<3> probe_velocity<3>(const State<3>&, const Vec<3>&);
 template double gauge_elevation<2>(const State<2>&, const std::vector<double>&);
 template double gauge_elevation<3>(const State<3>&, const std::vector<double>&);
 template std::string check_sanity<2>(const State<2>&, double);

@@ -27,6 +27,10 @@ Diagnostics<D> compute_diagnostics(const State<D>& s);
 template <int D>
 double probe_pressure(const State<D>& s, const Vec<D>& x);
 
+/// Velocity at x by the same Shepard interpolation over fluid neighbours (NaN: no fluid).
+template <int D>
+Vec<D> probe_velocity(const State<D>& s, const Vec<D>& x);
+
 /// Free-surface elevation at the horizontal position `where` (D−1 coordinates, the last axis
 /// is vertical): the highest point of the vertical line at which the fluid's kernel sum
 /// Σ_j W V_j reaches ½. NaN where the line meets no fluid.

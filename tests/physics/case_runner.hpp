@@ -1,0 +1,38 @@
+#pragma once
+// Helpers for the physics tests: read a shipped case with overrides and run it in memory.
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "deltaplus/case/case_reader.hpp"
+#include "deltaplus/sim/simulation.hpp"
+
+namespace dp::testing {
+
+inline Case shipped_case(const std::string& name, const std::vector<std::string>& overrides = {}) {
+  return read_case_file(std::string(DELTAPLUS_SOURCE_DIR) + "/cases/" + name + ".toml", overrides);
+}
+
+/// Two-column numeric blocks of a reference file; `section` picks the block that follows a
+/// comment line containing it (empty: all numeric lines).
+inline std::vector<std::pair<double, double>> reference_table(const std::string& file, const std::string& section = "") {
+  std::ifstream in(std::string(DELTAPLUS_SOURCE_DIR) + "/validation/data/" + file);
+  std::vector<std::pair<double, double>> rows;
+  std::string line;
+  bool active = section.empty();
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      if (!section.empty()) active = line.find(section) != std::string::npos;
+      continue;
+    }
+    if (!active) continue;
+    std::istringstream ls(line);
+    double a, b;
+    if (ls >> a >> b) rows.emplace_back(a, b);
+  }
+  return rows;
+}
+
+}  // namespace dp::testing

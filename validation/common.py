@@ -1,0 +1,78 @@
+"""Shared helpers of the validation scripts: run a case with the CLI, read its output."""
+import argparse
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import dpio  # noqa: E402  (tools/dpio.py: our VTP / PVD / CSV readers)
+
+
+def arguments(description):
+    """The options every validation script takes."""
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("--deltaplus", default=os.path.join(ROOT, "build", "release", "deltaplus"))
+    p.add_argument("--quick", action="store_true", help="a small, fast run (for checking the script)")
+    p.add_argument("--out", default=None, help="results folder (default validation/results/<name>)")
+    p.add_argument("--reuse", action="store_true", help="reuse existing run folders instead of running again")
+    return p
+
+
+def results_dir(args, name):
+    d = args.out or os.path.join(HERE, "results", name)
+    os.makedirs(d, exist_ok=True)
+    return d
+
+
+def run_case(args, case, out_dir, sets=()):
+    """Run `deltaplus run case --out out_dir --set ...` (skipped with --reuse if done)."""
+    if args.reuse and os.path.exists(os.path.join(out_dir, "particles.pvd")):
+        return out_dir
+    cmd = [args.deltaplus, "run", case, "--out", out_dir, "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    print("  $", " ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True)
+    return out_dir
+
+
+def frames(run_dir):
+    """(time, data) for every VTK frame of a run, fluid only."""
+    out = []
+    for t, f in dpio.read_pvd(os.path.join(run_dir, "particles.pvd")):
+        d = dpio.read_vtp(f)
+        fluid = d["arrays"]["kind"] == 0
+        out.append((t, d, fluid))
+    return out
+
+
+def write_table(path, header, rows):
+    """A markdown table."""
+    with open(path, "w") as f:
+        f.write("| " + " | ".join(header) + " |\n")
+        f.write("|" + "---|" * len(header) + "\n")
+        for r in rows:
+            f.write("| " + " | ".join(str(x) for x in r) + " |\n")
+    with open(path) as f:
+        print(f.read())
+
+
+def reference(name, section=None):
+    """Two-column blocks of validation/data/<name>; `section` selects the block after a
+    comment line containing it."""
+    rows, active = [], section is None
+    with open(os.path.join(HERE, "data", name)) as f:
+        for line in f:
+            line = line.strip()
+            if not line:
+                continue
+            if line.startswith("#"):
+                if section is not None:
+                    active = section in line
+                continue
+            if active:
+                a, b = line.split()[:2]
+                rows.append((float(a), float(b)))
+    return rows
