@@ -1,0 +1,158 @@
+#!/usr/bin/python3
+"""Dam break with and without δ+ shifting.
+
+1. Surge front on the Martin & Moyce column (cases/dambreak_martin_moyce.toml) against
+   validation/data/dambreak_front_martin_moyce_1952.txt ([mm_data_1], n² = 2).
+2. Wall pressure on the Colagrossi–Landrini tank (cases/dambreak.toml, probes at the far
+   wall), shifting against no shifting, and the pressure field of both at the same instant.
+Reports the observed max |δr|/Δx, the shift cap count, the fluid volume drift and a
+particle-scale pressure-noise measure (RMS of p_i minus its Shepard mean, / ρ0 g H).
+Writes validation/results/dambreak_shifting/{front.png, probes.png, pressure.png,
+table.md}. Usage: dambreak_shifting.py [--deltaplus PATH] [--quick]
+"""
+import argparse
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import dpio  # noqa: E402
+
+import matplotlib  # noqa: E402
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+G = 9.81
+
+
+def run(exe, case, out, sets):
+    cmd = [exe, "run", case, "--out", out, "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True)
+
+
+def martin_moyce():
+    T, Z, on = [], [], False
+    for line in open(os.path.join(ROOT, "validation/data/dambreak_front_martin_moyce_1952.txt")):
+        if line.startswith("# [mm_data_1]"):
+            on = True
+            continue
+        if on and (not line.strip() or line.startswith("#")):
+            if T:
+                break
+            continue
+        if on:
+            t, z = map(float, line.split()[:2])
+            T.append(t); Z.append(z)
+    return np.array(T), np.array(Z)
+
+
+def pressure_noise(x, p, lam_surface, h, scale):
+    """RMS of p_i − Σ W p / Σ W over interior particles (surface flag 0), / scale."""
+    from scipy.spatial import cKDTree  # noqa: PLC0415
+    tree = cKDTree(x)
+    res = []
+    for i in np.nonzero(lam_surface == 0)[0]:
+        j = tree.query_ball_point(x[i], 2 * h)
+        r = np.hypot(*(x[j] - x[i]).T) / h
+        w = np.clip(1 - r / 2, 0, None) ** 4 * (2 * r + 1)
+        res.append(p[i] - np.sum(w * p[j]) / np.sum(w))
+    return np.sqrt(np.mean(np.square(res))) / scale
+
+
+def frame_at(out, t):
+    frames = dpio.read_run(out)
+    k = int(np.argmin([abs(tt - t) for tt, _ in frames]))
+    return dpio.read_vtp(frames[k][1])
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--deltaplus", default=os.path.join(ROOT, "build/release/deltaplus"))
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out", default=os.path.join(ROOT, "validation/results/dambreak_shifting"))
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    dx_mm = 0.04 if a.quick else 0.02        # column 1 m × 2 m: H/Δx = 50 / 100
+    dx_cl = 0.03 if a.quick else 0.0075      # H = 0.6 m: H/Δx = 20 / 80
+    t_cl = 1.5 if a.quick else 1.98
+    Tm, Zm = martin_moyce()
+    modes = ("deltaplus", "none")
+    label = {"deltaplus": "δ+ shifting", "none": "no shifting"}
+    rows = {}
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(Tm, Zm, "ks", label="Martin & Moyce 1952")
+    for mode in modes:
+        out = os.path.join(a.out, "runs", f"mm_{mode}_dx{dx_mm:g}")
+        run(a.deltaplus, "dambreak_martin_moyce", out,
+            [f"resolution.dx={dx_mm}", f'shifting.mode="{mode}"', "time.end=0.75", 'output.snapshots="none"'])
+        T, Z = [], []
+        for t, path in dpio.read_run(out):
+            d = dpio.read_vtp(path)
+            x = d["points"][d["arrays"]["kind"] == 0, 0]
+            T.append(t * np.sqrt(2 * G / 1.0)); Z.append(x.max() + dx_mm / 2)
+        T, Z = np.array(T), np.array(Z)
+        ax.plot(T, Z, "-", label=label[mode])
+        sel = (Tm <= T[-1])
+        rms = np.sqrt(np.mean((np.interp(Tm[sel], T, Z) - Zm[sel]) ** 2))
+        dg = dpio.read_csv(os.path.join(out, "diagnostics.csv"))
+        rows[mode] = {"front_rms": rms, "mm_max_shift": dg["max_shift"].max(),
+                      "mm_capped": dg["shift_capped"].sum()}
+    ax.set_xlabel("T = t √(2g/a)"); ax.set_ylabel("Z = x_front / a"); ax.legend()
+    ax.set_title(f"Surge front, a/Δx = {1 / dx_mm:g}")
+    fig.tight_layout(); fig.savefig(os.path.join(a.out, "front.png"), dpi=80)
+
+    H = 0.6
+    fig, ax = plt.subplots(figsize=(7, 4))
+    snaps = {}
+    t_snap = 1.2 if t_cl >= 1.2 else t_cl
+    for mode in modes:
+        out = os.path.join(a.out, "runs", f"cl_{mode}_dx{dx_cl:g}")
+        run(a.deltaplus, "dambreak", out, [f"resolution.dx={dx_cl}", f'shifting.mode="{mode}"',
+                                           f"time.end={t_cl}", 'output.snapshots="none"'])
+        pr = dpio.read_csv(os.path.join(out, "probes.csv"))
+        ax.plot(pr["time"] * np.sqrt(G / H), pr["p_P_0.010H"] / (1000 * G * H), label=label[mode] + ", P(0.01H)")
+        dg = dpio.read_csv(os.path.join(out, "diagnostics.csv"))
+        d = frame_at(out, t_snap)
+        fl = d["arrays"]["kind"] == 0
+        x, p = d["points"][fl, :2], d["arrays"]["pressure"][fl]
+        snaps[mode] = (d["time"], x, p, d["points"][~fl, :2])
+        rows[mode].update({"cl_max_shift": dg["max_shift"].max(), "cl_capped": dg["shift_capped"].sum(),
+                           "volume": 100 * (dg["fluid_volume"][-1] / dg["fluid_volume"][0] - 1),
+                           "p_peak": np.nanmax(pr["p_P_0.010H"]) / (1000 * G * H),
+                           "noise": pressure_noise(x, p, d["arrays"]["surface"][fl], 2 * dx_cl, 1000 * G * H)})
+    ax.set_xlabel("t √(g/H)"); ax.set_ylabel("p / ρ0 g H"); ax.legend()
+    ax.set_title(f"Wall pressure, H/Δx = {H / dx_cl:g}")
+    fig.tight_layout(); fig.savefig(os.path.join(a.out, "probes.png"), dpi=80)
+
+    fig, axs = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    for k, mode in enumerate(modes):
+        t, x, p, xg = snaps[mode]
+        sc = axs[k].scatter(x[:, 0], x[:, 1], c=p / (1000 * G * H), s=1.5, cmap="jet", vmin=0, vmax=1.2)
+        axs[k].scatter(xg[:, 0], xg[:, 1], c="0.6", s=0.5)
+        axs[k].set_aspect("equal"); axs[k].set_ylim(-0.1, 1.0)
+        axs[k].set_title(f"{label[mode]}, t √(g/H) = {t * np.sqrt(G / H):.2f}: p / ρ0 g H")
+    fig.colorbar(sc, ax=axs.ravel().tolist(), shrink=0.8)
+    fig.savefig(os.path.join(a.out, "pressure.png"), dpi=70)
+
+    lines = [f"Dam break: Martin & Moyce column a/Δx = {1 / dx_mm:g}; Colagrossi–Landrini tank H/Δx = {H / dx_cl:g}\n",
+             "| run | front RMS error (Z) | max abs(δr)/Δx (MM / CL) | capped | peak P(0.01H)/ρ0gH | "
+             "pressure noise / ρ0gH | volume change |",
+             "|---|---|---|---|---|---|---|"]
+    for mode in modes:
+        r = rows[mode]
+        lines.append(f"| {label[mode]} | {r['front_rms']:.3f} | {r['mm_max_shift']:.4f} / {r['cl_max_shift']:.4f} | "
+                     f"{int(r['mm_capped'] + r['cl_capped'])} | {r['p_peak']:.3f} | {r['noise']:.4f} | "
+                     f"{r['volume']:+.2f} % |")
+    text = "\n".join(lines) + "\n"
+    open(os.path.join(a.out, "table.md"), "w").write(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
