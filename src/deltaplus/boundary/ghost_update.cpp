@@ -17,7 +17,7 @@ void update_ghosts(State<D>& s) {
     const Vec<D> f_minus_a = par.gravity - g.wall_acc[k];
     double sw = 0.0, sp = 0.0;
     Vec<D> su = Vec<D>::Zero();
-    s.fluid_grid.for_each_neighbor(f.pos, xg, [&](std::uint32_t i, const Vec<D>& r_gi, double r2) {
+    s.fluid_grid.for_each_neighbor_of_ghost(k, f.pos, xg, [&](std::uint32_t i, const Vec<D>& r_gi, double r2) {
       const double w = kernel.W(std::sqrt(r2));
       sw += w;
       // r_g − r_i = −r_gi

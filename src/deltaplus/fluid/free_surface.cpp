@@ -36,10 +36,10 @@ void renormalization_eigenvalues(State<D>& s) {
       M.noalias() += rij * gradV.transpose();
       sum_grad += gradV;
     };
-    s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+    s.fluid_grid.for_each_neighbor_of_fluid(i, f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j != i) add(rij, r2, f.vol[j]);
     });
-    s.ghost_grid.for_each_neighbor(g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
+    s.ghost_grid.for_each_neighbor_of_fluid(i, g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
       add(rik, r2, g.volume);
     });
     f.lambda[i] = smallest_eigenvalue<D>(M);
@@ -83,11 +83,11 @@ SurfaceStats classify_free_surface(State<D>& s, const SurfaceParams& p) {
         covered = std::abs(along) + (d - along * ni).norm() < h;
       }
     };
-    s.fluid_grid.for_each_neighbor(f.pos, f.pos[i], [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+    s.fluid_grid.for_each_neighbor_of_fluid(i, f.pos, f.pos[i], [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j != i) scan(rij, r2);
     });
     if (!covered)
-      s.ghost_grid.for_each_neighbor(g.pos, f.pos[i], [&](std::uint32_t, const Vec<D>& rik, double r2) { scan(rik, r2); });
+      s.ghost_grid.for_each_neighbor_of_fluid(i, g.pos, f.pos[i], [&](std::uint32_t, const Vec<D>& rik, double r2) { scan(rik, r2); });
     f.surface[i] = covered ? interior : surface;
   }
 
@@ -97,7 +97,7 @@ SurfaceStats classify_free_surface(State<D>& s, const SurfaceParams& p) {
   for (std::size_t i = 0; i < n; ++i) {
     if (f.surface[i] == surface) continue;
     bool found = false;
-    s.fluid_grid.for_each_neighbor(f.pos, f.pos[i], [&](std::uint32_t j, const Vec<D>&, double) {
+    s.fluid_grid.for_each_neighbor_of_fluid(i, f.pos, f.pos[i], [&](std::uint32_t j, const Vec<D>&, double) {
       found = found || f.surface[j] == surface;
     });
     near[i] = found ? 1 : 0;

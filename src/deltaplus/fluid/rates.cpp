@@ -28,7 +28,7 @@ std::size_t renormalized_density_gradient(const State<D>& s, VecField<D>& grad_r
     const double rhoi = f.rho[i];
     Mat<D> M = Mat<D>::Zero();
     Vec<D> g = Vec<D>::Zero();
-    s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+    s.fluid_grid.for_each_neighbor_of_fluid(i, f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j == i) return;
       const double FV = kernel.grad_factor(std::sqrt(r2)) * f.vol[j];  // ∇_iW_ij V_j = FV r_ij
       M.noalias() += (FV * rij) * rij.transpose();
@@ -69,7 +69,7 @@ void fluid_rates(State<D>& s, const VecField<D>& grad_rho) {
     Vec<D> press = Vec<D>::Zero();  // Σ F_ij ∇_iW_ij V_j
     Vec<D> visc = Vec<D>::Zero();   // Σ π_ij ∇_iW_ij V_j
 
-    s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+    s.fluid_grid.for_each_neighbor_of_fluid(i, f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j == i) return;
       const double F = kernel.grad_factor(std::sqrt(r2));
       const double Vj = f.vol[j];
@@ -86,12 +86,14 @@ void fluid_rates(State<D>& s, const VecField<D>& grad_rho) {
       visc += (uij.dot(rij) / r2) * Vj * gradW;  // π_ij ∇_iW_ij V_j
     });
 
-    s.ghost_grid.for_each_neighbor(g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
+    s.ghost_grid.for_each_neighbor_of_fluid(i, g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
       const double F = kernel.grad_factor(std::sqrt(r2));
       const double Vk = g.volume;
       const Vec<D> gradW = F * rik;
       div += (g.wall_vel[k] - ui).dot(gradW) * Vk;
-      press += (g.p[k] + pi) * Vk * gradW;  // always p_i + p_g at walls (momentum balance)
+      // The same TIC switch as for fluid pairs: p_i + p_g on fluid–ghost pairs of a particle in
+      // tension would pull it through the wall (a dam break at a/Δx = 20 leaks; docs/theory.md).
+      press += (tensile ? g.p[k] - pi : g.p[k] + pi) * Vk * gradW;
       if (g.no_slip[k]) visc += ((g.visc_vel[k] - ui).dot(rik) / r2) * Vk * gradW;
     });
 

@@ -32,10 +32,10 @@ ShiftStats apply_shifting(State<D>& s, const ShiftParams& p, double u_max) {
       const double ratio = kernel.W(r) / W_dx;
       sum += (1.0 + p.R * std::pow(ratio, p.n)) * kernel.grad_factor(r) * mj / (rhoi + rhoj) * rij;
     };
-    s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+    s.fluid_grid.for_each_neighbor_of_fluid(i, f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j != i) add(rij, r2, f.mass[j], f.rho[j]);
     });
-    s.ghost_grid.for_each_neighbor(g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
+    s.ghost_grid.for_each_neighbor_of_fluid(i, g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
       add(rik, r2, g.rho[k] * g.volume, g.rho[k]);
     });
     Vec<D> dr = -coeff * sum;
@@ -47,7 +47,7 @@ ShiftStats apply_shifting(State<D>& s, const ShiftParams& p, double u_max) {
         // Normal from the renormalized λ-gradient over fluid neighbours (Sun et al. 2017).
         Mat<D> M = Mat<D>::Zero();
         Vec<D> gl = Vec<D>::Zero();
-        s.fluid_grid.for_each_neighbor(f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
+        s.fluid_grid.for_each_neighbor_of_fluid(i, f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
           if (j == i) return;
           const Vec<D> gradV = kernel.grad_factor(std::sqrt(r2)) * f.vol[j] * rij;
           M.noalias() += rij * gradV.transpose();

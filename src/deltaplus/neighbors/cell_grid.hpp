@@ -10,17 +10,10 @@
 #include <vector>
 
 #include "deltaplus/core/vec.hpp"
+#include "deltaplus/neighbors/box.hpp"
+#include "deltaplus/neighbors/neighbor_list.hpp"
 
 namespace dp {
-
-template <int D>
-struct Box {
-  Vec<D> lo = Vec<D>::Zero();
-  Vec<D> hi = Vec<D>::Zero();
-  std::array<bool, D> periodic{};  ///< periodic axes: positions wrap into [lo, hi)
-
-  [[nodiscard]] Vec<D> length() const { return hi - lo; }
-};
 
 template <int D>
 struct CellGrid {
@@ -31,6 +24,9 @@ struct CellGrid {
   std::array<int, D> n{};      ///< cells per axis
   std::vector<std::uint32_t> start;  ///< size ncells+1
   VecField<D> built_pos;       ///< positions at build time (for the skin check)
+  /// Neighbours among this grid's particles of each fluid particle / each ghost, built by
+  /// the integrator right after every sort (see neighbor_list.hpp); empty until then.
+  NeighborList<D> fluid_list, ghost_list;
 
   [[nodiscard]] std::size_t ncells() const {
     std::size_t c = 1;
@@ -111,8 +107,28 @@ struct CellGrid {
   /// callers skip them where needed.
   template <class F>
   void for_each_neighbor(const VecField<D>& pos, const Vec<D>& x, F&& f) const {
+    for_each_within(pos, x, radius * radius, f);
+  }
+
+  /// Neighbours within `radius` of fluid particle i at x, from fluid_list when it is built
+  /// (else by the cell scan): the form every solver sweep uses.
+  template <class F>
+  void for_each_neighbor_of_fluid(std::size_t i, const VecField<D>& pos, const Vec<D>& x, F&& f) const {
+    if (fluid_list.offset.empty()) for_each_neighbor(pos, x, f);
+    else fluid_list.for_each(i, pos, x, f);
+  }
+
+  /// The same for ghost k at x (ghost_list).
+  template <class F>
+  void for_each_neighbor_of_ghost(std::size_t k, const VecField<D>& pos, const Vec<D>& x, F&& f) const {
+    if (ghost_list.offset.empty()) for_each_neighbor(pos, x, f);
+    else ghost_list.for_each(k, pos, x, f);
+  }
+
+  /// The same scan with a squared radius r2max ≤ cell² (the neighbour lists use cell²).
+  template <class F>
+  void for_each_within(const VecField<D>& pos, const Vec<D>& x, double r2max, F&& f) const {
     const auto c = cell_coords(x);
-    const double r2max = radius * radius;
     std::array<int, D> off{};
     for (int k = 0; k < D; ++k) off[k] = -1;
     while (true) {

@@ -210,6 +210,10 @@ int run_case_d(const Case& c, const RunOptions& opts) {
 
   say(fmt::format("  {} steps in {:.2f} s wall clock ({:.1f} steps/s, {:.3g} particle-steps/s), {} frames", s.step, wall,
                   s.step / std::max(wall, 1e-9), s.step * static_cast<double>(s.fluid.size()) / std::max(wall, 1e-9), out.frames()));
+  // Pairs within the support (2h) visited by every sweep of every stage (neighbour-list counters).
+  const double pairs = static_cast<double>(sim.integrator().pairs_visited(s));
+  say(fmt::format("  neighbour pairs visited: {:.4g} ({:.1f} per particle-step, {:.3g} pairs/s)", pairs,
+                  pairs / std::max(1.0, s.step * static_cast<double>(s.fluid.size())), pairs / std::max(wall, 1e-9)));
   auto& timers = sim.integrator().timers();
   say("  time per stage:");
   for (int k = 0; k < static_cast<int>(Stage::count); ++k)

@@ -15,14 +15,29 @@ void Integrator<D>::refresh_grids(State<D>& s, bool force_sort) {
   ScopedTimer t(timers_, Stage::neighbors);
   const double radius = s.params.kernel.support;
   const double skin = 0.1 * radius;
-  if (s.fluid_grid.start.empty() || force_sort || s.fluid_grid.needs_rebuild(s.fluid.pos)) {
-    if (s.fluid_grid.start.empty()) s.fluid_grid.setup(s.grid_box, radius, skin);
-    apply_permutation(s.fluid, s.fluid_grid.sort(s.fluid.pos));
-  }
+  bool sorted = false;
   if (s.ghost_grid.start.empty()) {
     s.ghost_grid.setup(s.grid_box, radius, skin);
     apply_permutation(s.ghosts, s.ghost_grid.sort(s.ghosts.pos));
+    sorted = true;
   }
+  if (s.fluid_grid.start.empty() || force_sort || s.fluid_grid.needs_rebuild(s.fluid.pos)) {
+    if (s.fluid_grid.start.empty()) s.fluid_grid.setup(s.grid_box, radius, skin);
+    apply_permutation(s.fluid, s.fluid_grid.sort(s.fluid.pos));
+    sorted = true;
+  }
+  // The neighbour lists share the grids' skin and lifetime (neighbor_list.hpp).
+  if (sorted) {
+    s.fluid_grid.fluid_list.build(s.fluid_grid, s.fluid.pos, s.fluid.pos, true);
+    s.fluid_grid.ghost_list.build(s.fluid_grid, s.fluid.pos, s.ghosts.pos, false);
+    s.ghost_grid.fluid_list.build(s.ghost_grid, s.ghosts.pos, s.fluid.pos, false);
+  }
+}
+
+template <int D>
+std::uint64_t Integrator<D>::pairs_visited(const State<D>& s) const {
+  return s.fluid_grid.fluid_list.pairs.total() + s.fluid_grid.ghost_list.pairs.total() +
+         s.ghost_grid.fluid_list.pairs.total();
 }
 
 template <int D>

@@ -3,6 +3,7 @@
 // integration"), with the neighbour grids, ghosts and right-hand sides refreshed at every
 // stage, and free-surface detection and particle shifting once per complete step.
 #include <cstddef>
+#include <cstdint>
 
 #include "deltaplus/core/timer.hpp"
 #include "deltaplus/fluid/free_surface.hpp"
@@ -50,6 +51,10 @@ class Integrator {
 
   /// Bring the cell grids up to date with the positions (re-sorting the fluid if needed).
   void refresh_grids(State<D>& s, bool force_sort);
+
+  /// Pairs within the kernel support visited by all sweeps so far (the neighbour lists'
+  /// counters; cell scans made before the first sort are not counted).
+  [[nodiscard]] std::uint64_t pairs_visited(const State<D>& s) const;
 
   [[nodiscard]] const StepStats& stats() const { return stats_; }
   [[nodiscard]] StageTimers& timers() { return timers_; }
