@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "deltaplus/boundary/ghost_update.hpp"
 #include "deltaplus/core/parallel.hpp"
@@ -27,11 +28,32 @@ void Integrator<D>::refresh_grids(State<D>& s, bool force_sort) {
     sorted = true;
   }
   // The neighbour lists share the grids' skin and lifetime (neighbor_list.hpp).
-  if (sorted) {
-    s.fluid_grid.fluid_list.build(s.fluid_grid, s.fluid.pos, s.fluid.pos, true);
-    s.fluid_grid.ghost_list.build(s.fluid_grid, s.fluid.pos, s.ghosts.pos, false);
-    s.ghost_grid.fluid_list.build(s.ghost_grid, s.ghosts.pos, s.fluid.pos, false);
-  }
+  if (sorted) build_lists(s, s.fluid.pos);
+}
+
+template <int D>
+void Integrator<D>::build_lists(State<D>& s, const VecField<D>& fluid_pos) {
+  s.fluid_grid.fluid_list.build(s.fluid_grid, fluid_pos, fluid_pos, true);
+  s.fluid_grid.ghost_list.build(s.fluid_grid, fluid_pos, s.ghosts.pos, false);
+  s.ghost_grid.fluid_list.build(s.ghost_grid, s.ghosts.pos, fluid_pos, false);
+}
+
+template <int D>
+void Integrator<D>::restore(State<D>& s, const StepStats& stats) {
+  ScopedTimer t(timers_, Stage::neighbors);
+  // A counting sort is stable: arrays already in cell order sort to the identity, and the
+  // grid's cell ranges and built_pos come out as the original sort left them.
+  auto identity = [](const std::vector<std::uint32_t>& perm) {
+    for (std::size_t k = 0; k < perm.size(); ++k)
+      if (perm[k] != k) return false;
+    return true;
+  };
+  const VecField<D> built = s.fluid_grid.built_pos;
+  if (s.fluid_grid.start.empty() || s.ghost_grid.start.empty() || !identity(s.ghost_grid.sort(s.ghosts.pos)) ||
+      !identity(s.fluid_grid.sort(built)))
+    throw std::runtime_error("restore: the particles are not in the order of their last sort by cell");
+  build_lists(s, built);
+  stats_ = stats;
 }
 
 template <int D>

@@ -52,6 +52,13 @@ class Integrator {
   /// Bring the cell grids up to date with the positions (re-sorting the fluid if needed).
   void refresh_grids(State<D>& s, bool force_sort);
 
+  /// After a checkpoint was loaded into s (the particle arrays in the order their last sort
+  /// left them, s.fluid_grid.built_pos the positions that sort saw): rebuild the grids and
+  /// neighbour lists exactly as that sort did and take the last step's statistics, so the
+  /// run continues bit for bit. The grids must be set up for the same case (initialise).
+  /// Throws std::runtime_error if the arrays are not in the order of a sort.
+  void restore(State<D>& s, const StepStats& stats);
+
   /// Pairs within the kernel support visited by all sweeps so far (the neighbour lists'
   /// counters; cell scans made before the first sort are not counted).
   [[nodiscard]] std::uint64_t pairs_visited(const State<D>& s) const;
@@ -61,6 +68,9 @@ class Integrator {
   [[nodiscard]] const StepControl& control() const { return control_; }
 
  private:
+  /// The neighbour lists of every grid, from the fluid positions `fluid_pos` at the last sort.
+  void build_lists(State<D>& s, const VecField<D>& fluid_pos);
+
   StepControl control_;
   RateWorkspace<D> ws_;
   StepStats stats_;
