@@ -12,17 +12,23 @@ struct WendlandC2 {
   double alpha = 0.0;    ///< normalisation α_d
   double support = 2.0;  ///< 2h
   double support2 = 4.0; ///< (2h)^2
+  // Constants hoisted out of the pair loops (no division per pair):
+  double inv_h = 1.0;       ///< 1/h
+  double dW_coeff = 0.0;    ///< −5 α_d / h
+  double grad_coeff = 0.0;  ///< 5 α_d / h²
 
   WendlandC2() = default;
-  explicit WendlandC2(double h_) : h(h_), support(2.0 * h_), support2(4.0 * h_ * h_) {
+  explicit WendlandC2(double h_) : h(h_), support(2.0 * h_), support2(4.0 * h_ * h_), inv_h(1.0 / h_) {
     static_assert(D == 2 || D == 3, "Wendland C2 is defined here for 2D and 3D");
     if constexpr (D == 2) alpha = 7.0 / (4.0 * std::numbers::pi * h * h);
     else alpha = 21.0 / (16.0 * std::numbers::pi * h * h * h);
+    dW_coeff = -5.0 * alpha / h;
+    grad_coeff = 5.0 * alpha / (h * h);
   }
 
   /// W(r) = α_d (1 − q/2)^4 (2q + 1), q = r/h ∈ [0, 2].
   [[nodiscard]] double W(double r) const {
-    const double q = r / h;
+    const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
     const double a = 1.0 - 0.5 * q;
     const double a2 = a * a;
@@ -31,19 +37,19 @@ struct WendlandC2 {
 
   /// dW/dr = −5 α_d q (1 − q/2)^3 / h.
   [[nodiscard]] double dWdr(double r) const {
-    const double q = r / h;
+    const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
     const double a = 1.0 - 0.5 * q;
-    return -5.0 * alpha * q * a * a * a / h;
+    return dW_coeff * q * a * a * a;
   }
 
   /// The factor F(r) with ∇_i W_ij = F(r) r_ij, r_ij = r_j − r_i:
   /// F = −W'(r)/r = 5 α_d (1 − q/2)^3 / h². Always ≥ 0 inside the support.
   [[nodiscard]] double grad_factor(double r) const {
-    const double q = r / h;
+    const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
     const double a = 1.0 - 0.5 * q;
-    return 5.0 * alpha * a * a * a / (h * h);
+    return grad_coeff * a * a * a;
   }
 };
 
