@@ -5,6 +5,18 @@
 #include "deltaplus/core/parallel.hpp"
 
 namespace dp {
+namespace {
+/// x^n for a whole n ≥ 0, by squaring.
+inline double whole_power(double x, int n) {
+  double r = 1.0;
+  while (n > 0) {
+    if (n & 1) r *= x;
+    x *= x;
+    n >>= 1;
+  }
+  return r;
+}
+}  // namespace
 
 template <int D>
 ShiftStats apply_shifting(State<D>& s, const ShiftParams& p, double u_max) {
@@ -16,7 +28,11 @@ ShiftStats apply_shifting(State<D>& s, const ShiftParams& p, double u_max) {
   const double dx = par.dx;
   // CFL·Ma·(2h)² with CFL·Ma = Δt U_max / (2Δx) (formulation.md: keeps the scaling when h/Δx changes).
   const double coeff = s.dt * u_max / (2.0 * dx) * 4.0 * par.h * par.h;
-  const double W_dx = kernel.W(dx);
+  const double inv_W_dx = 1.0 / kernel.W(dx);
+  // (W/W(Δx))^n by multiplications when n is a small whole number (the default n = 4):
+  // std::pow was a sixth of the whole run.
+  const int n_int = static_cast<int>(p.n);
+  const bool n_whole = p.n == static_cast<double>(n_int) && n_int >= 0 && n_int <= 16;
   const double cap = p.max_shift * dx;
   constexpr auto interior = static_cast<std::uint8_t>(SurfaceKind::interior);
 
@@ -29,8 +45,9 @@ ShiftStats apply_shifting(State<D>& s, const ShiftParams& p, double u_max) {
     Vec<D> sum = Vec<D>::Zero();
     auto add = [&](const Vec<D>& rij, double r2, double mj, double rhoj) {
       const double r = std::sqrt(r2);
-      const double ratio = kernel.W(r) / W_dx;
-      sum += (1.0 + p.R * std::pow(ratio, p.n)) * kernel.grad_factor(r) * mj / (rhoi + rhoj) * rij;
+      const double ratio = kernel.W(r) * inv_W_dx;
+      const double ratio_n = n_whole ? whole_power(ratio, n_int) : std::pow(ratio, p.n);
+      sum += (1.0 + p.R * ratio_n) * kernel.grad_factor(r) * mj / (rhoi + rhoj) * rij;
     };
     s.fluid_grid.for_each_neighbor_of_fluid(i, f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j != i) add(rij, r2, f.mass[j], f.rho[j]);
