@@ -68,6 +68,10 @@ int main(int argc, char** argv) {
   run->add_option("--resume", options.resume_dir, "continue the run whose checkpoint is in DIR")
       ->type_name("DIR");
   run->add_flag("--force", options.force, "resume even where the case differs from the checkpoint's (where safe)");
+  run->add_option("--stop-at-step", options.stop_at_step,
+                  "stop as if interrupted (checkpoint written, exit code 4) once the run reaches step N")
+      ->type_name("N")
+      ->check(CLI::NonNegativeNumber);
 
   CLI::App* check = app.add_subcommand("check", "Read a case, build its particles and report, without running");
   check->add_option("CASE", case_arg, "case file (.toml) or built-in case name")->required();
@@ -91,7 +95,13 @@ int main(int argc, char** argv) {
       fmt::print("{}", dp::builtin_case_text(case_name));
       return dp::exit_ok;
     }
-    const dp::Case c = dp::read_case(case_arg, sets);
+    // `run --resume DIR` without CASE runs the case stored in DIR's checkpoint.
+    const bool case_from_checkpoint = *run && !options.resume_dir.empty() && run->count("CASE") == 0;
+    std::string checkpoint_source;
+    const dp::Case c =
+        case_from_checkpoint
+            ? dp::read_case_text(dp::checkpoint_case_text(options.resume_dir, &checkpoint_source), checkpoint_source, sets)
+            : dp::read_case(case_arg, sets);
     if (*check) {
       if (resolved) {
         fmt::print("{}", dp::case_to_toml(c));

@@ -128,6 +128,14 @@ struct GuardSpec {
   SourceRef src;
 };
 
+/// When a run writes its checkpoint (DIR/checkpoint.bin, for `deltaplus run --resume DIR`);
+/// one is always written at the end, on SIGINT/SIGTERM and when the guard stops the run.
+struct CheckpointSpec {
+  int every_steps = 0;            ///< every this many steps (0: not by step count)
+  double every_minutes = 10.0;    ///< every this many minutes of wall clock (0: not by time)
+  SourceRef src;
+};
+
 struct Case {
   std::string file;               ///< where it was read from ("<built-in:name>" for embedded)
   CaseInfo info;
@@ -142,6 +150,7 @@ struct Case {
   std::vector<GaugeSpec> gauges;
   OutputSpec output;
   GuardSpec guard;
+  CheckpointSpec checkpoint;
 
   [[nodiscard]] double h() const { return resolution.h_over_dx * resolution.dx; }
 };

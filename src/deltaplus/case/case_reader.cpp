@@ -276,6 +276,14 @@ void read_guard(Section s, GuardSpec& g) {
   s.number("min_dt_ratio", g.min_dt_ratio, Range{0.0, 1.0, false, true});
 }
 
+void read_checkpoint(Section s, CheckpointSpec& k) {
+  s.only(schema::table("checkpoint").keys);
+  k.src = s.src();
+  if (s.integer("every_steps", k.every_steps) && k.every_steps < 0)
+    s.problem("every_steps", fmt::format("must be >= 0 (0: not by step count), got {}", k.every_steps));
+  s.number("every_minutes", k.every_minutes, non_negative);
+}
+
 /// An array of tables ([[fluid]] …): each element read by `read_one`, named `<prefix><i>`
 /// unless it has a name, names unique within the list.
 template <class Spec, class ReadOne>
@@ -342,6 +350,7 @@ Case read_table(const toml::table& root, Reader& r, const std::string& default_n
   c.gauges = read_list<GaugeSpec>(r, root, "gauges", "gauge", false, read_gauge);
   read_output(Section(r, root.get("output"), "output"), c.output);
   read_guard(Section(r, root.get("guard"), "guard"), c.guard);
+  read_checkpoint(Section(r, root.get("checkpoint"), "checkpoint"), c.checkpoint);
   return c;
 }
 

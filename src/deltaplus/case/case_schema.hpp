@@ -34,6 +34,7 @@ inline const std::vector<Table>& tables() {
       {"gauges", true, {"name", "position"}},
       {"output", false, {"vtk", "ghosts", "snapshot_field", "snapshots"}},
       {"guard", false, {"max_density_error", "min_dt_ratio"}},
+      {"checkpoint", false, {"every_steps", "every_minutes"}},
   };
   return all;
 }

@@ -173,6 +173,10 @@ std::string case_to_toml(const Case& c) {
   w.table("guard");
   w.key("max_density_error", number(c.guard.max_density_error));
   w.key("min_dt_ratio", number(c.guard.min_dt_ratio));
+
+  w.table("checkpoint");
+  w.key("every_steps", std::to_string(c.checkpoint.every_steps));
+  w.key("every_minutes", number(c.checkpoint.every_minutes));
   return std::move(w).text();
 }
 

@@ -88,24 +88,39 @@ std::string check_sanity(const State<D>& s, double max_density_error) {
   const auto& f = s.fluid;
   const double rho0 = s.params.rho0;
   const double margin = 0.5 * s.params.dx;
+  constexpr std::size_t shown = 5;  // the message names the first few and counts the rest
+  std::size_t count = 0;
+  std::vector<std::string> first;
+  bool dense = false;  // some density beyond the guard: the message states the guard's value
   for (std::size_t i = 0; i < f.size(); ++i) {
-    const bool finite = f.pos[i].allFinite() && f.vel[i].allFinite() && std::isfinite(f.rho[i]);
     auto where = [&] {
       std::string xs;
       for (int k = 0; k < D; ++k) xs += fmt::format("{}{:.6g}", k ? ", " : "", f.pos[i][k]);
       return fmt::format("particle {} at ({})", f.id[i], xs);
     };
-    if (!finite) return fmt::format("{}: position, velocity or density is not finite", where());
-    // Half a spacing of tolerance: a particle pressed against a wall may sit on its surface.
-    for (int k = 0; k < D; ++k)
-      if (!s.domain.periodic[k] && (f.pos[i][k] < s.domain.lo[k] - margin || f.pos[i][k] > s.domain.hi[k] + margin))
-        return fmt::format("{} left the domain [{:.6g}, {:.6g}] on axis {}", where(), s.domain.lo[k], s.domain.hi[k], k);
+    std::string what;
     const double err = std::abs(f.rho[i] - rho0) / rho0;
-    if (err > max_density_error)
-      return fmt::format("{}: density {:.6g} is {:.3g}% off ρ0 (guard.max_density_error = {:.3g}%)", where(), f.rho[i],
-                         100 * err, 100 * max_density_error);
+    if (!(f.pos[i].allFinite() && f.vel[i].allFinite() && std::isfinite(f.rho[i]))) {
+      what = fmt::format("{}: position, velocity or density is not finite", where());
+    } else {
+      // Half a spacing of tolerance: a particle pressed against a wall may sit on its surface.
+      for (int k = 0; k < D && what.empty(); ++k)
+        if (!s.domain.periodic[k] && (f.pos[i][k] < s.domain.lo[k] - margin || f.pos[i][k] > s.domain.hi[k] + margin))
+          what = fmt::format("{} left the domain [{:.6g}, {:.6g}] on axis {}", where(), s.domain.lo[k], s.domain.hi[k], k);
+      if (what.empty() && err > max_density_error)
+        what = fmt::format("{}: density {:.6g}, {:.3g}% off ρ0", where(), f.rho[i], 100 * err);
+    }
+    if (what.empty()) continue;
+    dense = dense || err > max_density_error;
+    if (count < shown) first.push_back(std::move(what));
+    ++count;
   }
-  return {};
+  if (count == 0) return {};
+  std::string msg = count == 1 ? std::string("1 particle failed the guard: ") : fmt::format("{} particles failed the guard: ", count);
+  for (std::size_t k = 0; k < first.size(); ++k) msg += (k ? "; " : "") + first[k];
+  if (count > shown) msg += fmt::format("; and {} more", count - shown);
+  if (dense) msg += fmt::format(" (guard.max_density_error = {:.3g}%)", 100 * max_density_error);
+  return msg;
 }
 
 template Diagnostics<2> compute_diagnostics<2>(const State<2>&);

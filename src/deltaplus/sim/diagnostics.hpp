@@ -37,7 +37,9 @@ Vec<D> probe_velocity(const State<D>& s, const Vec<D>& x);
 template <int D>
 double gauge_elevation(const State<D>& s, const std::vector<double>& where);
 
-/// What an unstable state looks like, or an empty string if the state is sound.
+/// What an unstable state looks like — how many particles are not finite, outside the domain
+/// or off ρ0 by more than max_density_error, and the first few of them (id, position, what) —
+/// or an empty string if the state is sound.
 template <int D>
 std::string check_sanity(const State<D>& s, double max_density_error);
 

@@ -1,22 +1,27 @@
 // `deltaplus run` and `deltaplus check`: a Simulation plus everything it writes.
 #include "deltaplus/sim/run.hpp"
 
+#include <fcntl.h>
 #include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include "deltaplus/case/case_error.hpp"
 #include "deltaplus/case/case_reader.hpp"
 #include "deltaplus/core/parallel.hpp"
 #include "deltaplus/fluid/vorticity.hpp"
 #include "deltaplus/io/atomic_file.hpp"
+#include "deltaplus/io/checkpoint.hpp"
 #include "deltaplus/io/csv.hpp"
 #include "deltaplus/io/pvd.hpp"
 #include "deltaplus/io/snapshot.hpp"
@@ -35,21 +40,31 @@ std::int64_t estimate_steps(const Case& c, double dt) {
   return static_cast<std::int64_t>(std::ceil(c.time.end / dt));
 }
 
-/// Everything a run writes into its output folder.
+/// Everything a run writes into its output folder. Resumed (cursor given), it continues the
+/// series of the run it resumes: CSV rows and frames after the checkpoint's time are dropped.
 template <int D>
 class RunOutput {
  public:
-  RunOutput(const Case& c, fs::path dir) : case_(c), dir_(std::move(dir)), pvd_(dir_ / "particles.pvd") {
+  RunOutput(const Case& c, fs::path dir, const State<D>& s, const RunCursor* resume)
+      : case_(c), dir_(std::move(dir)), pvd_(dir_ / "particles.pvd") {
+    const bool resuming = resume != nullptr;
     std::vector<std::string> cols = {"time", "step", "dt", "kinetic_energy", "potential_energy", "total_mass",
                                      "fluid_volume", "max_speed", "max_density_error"};
     for (int k = 0; k < D; ++k) cols.push_back(fmt::format("momentum_{}", "xyz"[k]));
     for (const char* extra : {"surface_fraction", "max_shift", "mean_shift", "shift_capped", "singular_L"}) cols.emplace_back(extra);
-    diagnostics_ = std::make_unique<CsvSeries>(dir_ / "diagnostics.csv", cols);
+    diagnostics_ = std::make_unique<CsvSeries>(dir_ / "diagnostics.csv", cols, resuming, s.time);
     if (!c.probes.empty() || !c.gauges.empty()) {
       std::vector<std::string> pc = {"time"};
       for (const auto& p : c.probes) pc.push_back("p_" + p.name);
       for (const auto& g : c.gauges) pc.push_back("eta_" + g.name);
-      probes_ = std::make_unique<CsvSeries>(dir_ / "probes.csv", pc);
+      probes_ = std::make_unique<CsvSeries>(dir_ / "probes.csv", pc, resuming, s.time);
+    }
+    if (resuming) {
+      frame_ = static_cast<int>(resume->frame);
+      if (c.output.vtk) {
+        pvd_.load_existing();
+        pvd_.truncate_after(s.time);
+      }
     }
   }
 
@@ -63,6 +78,7 @@ class RunOutput {
       pvd_.add(s.time, name);
     }
     ++frame_;
+    last_frame_time_ = s.time;
     const auto d = compute_diagnostics(s);
     const auto& st = sim.integrator().stats();
     std::vector<double> row = {s.time, static_cast<double>(s.step), s.dt, d.kinetic_energy, d.potential_energy,
@@ -89,6 +105,8 @@ class RunOutput {
   }
 
   [[nodiscard]] int frames() const { return frame_; }
+  /// Whether the last frame written shows time t (the guard then writes no second one).
+  [[nodiscard]] bool has_frame_at(double t) const { return last_frame_time_ && *last_frame_time_ == t; }
 
  private:
   const Case& case_;
@@ -96,10 +114,22 @@ class RunOutput {
   PvdSeries pvd_;
   std::unique_ptr<CsvSeries> diagnostics_, probes_;
   int frame_ = 0;
+  std::optional<double> last_frame_time_;
 };
 
+/// The frame number of "particles_NNNNNN.vtp", or -1 for any other name.
+long frame_number(const std::string& name) {
+  if (name.rfind("particles_", 0) != 0 || !name.ends_with(".vtp")) return -1;
+  const std::string digits = name.substr(10, name.size() - 14);
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) return -1;
+  return std::stol(digits);
+}
+
 /// Create the output folder and make sure it can be written, before anything is written.
-void prepare_output_dir(const fs::path& dir) {
+/// A fresh run removes a previous run's frames and checkpoints (they would mix with its
+/// own); a resumed one only the frames after the checkpoint (`first_stale_frame` on) and
+/// the temporary files a killed run may have left.
+void prepare_output_dir(const fs::path& dir, bool resume, long first_stale_frame) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw CaseErrors({{"--out", 0, dir.string(), fmt::format("cannot create the output folder: {}", ec.message())}});
@@ -109,11 +139,127 @@ void prepare_output_dir(const fs::path& dir) {
     if (!t) throw CaseErrors({{"--out", 0, dir.string(), "the output folder is not writable"}});
   }
   fs::remove(probe, ec);
-  // A previous run's frames would mix with this run's in a viewer: remove ours only.
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("particles_", 0) == 0 && e.path().extension() == ".vtp") fs::remove(e.path(), ec);
+    const long frame = frame_number(n);
+    const bool ours_tmp = n.find(".tmp.") != std::string::npos &&
+                          (n.rfind("particles", 0) == 0 || n.rfind("checkpoint", 0) == 0 || n.rfind("diagnostics.csv", 0) == 0 ||
+                           n.rfind("probes.csv", 0) == 0 || n.rfind("case.toml", 0) == 0);
+    const bool stale = resume ? (frame >= first_stale_frame || ours_tmp)
+                              : (frame >= 0 || n == checkpoint_file_name || n == checkpoint_prev_name);
+    if (stale) fs::remove(e.path(), ec);
   }
+}
+
+/// run.log: every line reaches the kernel in one write() (O_APPEND), so a crash leaves whole
+/// lines; a resumed run appends to it.
+class LogFile {
+ public:
+  LogFile(const fs::path& path, bool append)
+      : path_(path), fd_(::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (append ? 0 : O_TRUNC), 0644)) {
+    if (fd_ < 0) throw_io_error("cannot open", path_, errno);
+  }
+  ~LogFile() { ::close(fd_); }
+  LogFile(const LogFile&) = delete;
+  LogFile& operator=(const LogFile&) = delete;
+
+  void line(const std::string& text) {
+    const std::string l = text + '\n';
+    for (std::size_t done = 0; done < l.size();) {
+      const ssize_t w = ::write(fd_, l.data() + done, l.size() - done);
+      if (w < 0 && errno == EINTR) continue;
+      if (w < 0) throw_io_error("cannot append to", path_, errno);
+      done += static_cast<std::size_t>(w);
+    }
+  }
+
+ private:
+  fs::path path_;
+  int fd_;
+};
+
+/// SIGINT / SIGTERM: the handler only records the signal; the run loop finishes the step,
+/// writes a checkpoint and stops. A second signal ends the process at once — safe, as every
+/// file is written atomically or a whole line at a time.
+volatile std::sig_atomic_t stop_signal = 0;
+
+void on_stop_signal(int sig) {
+  if (stop_signal != 0) ::_exit(128 + sig);
+  stop_signal = sig;
+}
+
+/// Installs the handlers for the lifetime of a run and restores the previous ones after.
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    ::sigaction(SIGINT, &sa, &old_int_);
+    ::sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+  [[nodiscard]] static int received() { return stop_signal; }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+/// The checkpoint of the run in `dir`: checkpoint.bin, or checkpoint.prev.bin when that one
+/// is damaged (a warning says so). Throws CaseErrors when neither can be used.
+CheckpointFile open_checkpoint(const fs::path& dir) {
+  std::vector<CaseProblem> problems;
+  for (const char* name : {checkpoint_file_name, checkpoint_prev_name}) {
+    const fs::path p = dir / name;
+    std::error_code ec;
+    if (!fs::exists(p, ec)) continue;
+    try {
+      CheckpointFile f = CheckpointFile::read(p);
+      for (const auto& pr : problems) fmt::print(stderr, "warning: {}; using {}\n", pr.message, p.string());
+      return f;
+    } catch (const CheckpointError& e) {
+      problems.push_back({"--resume", 0, "", e.what()});
+    }
+  }
+  if (problems.empty())
+    problems.push_back({"--resume", 0, "", fmt::format("no {} in {} (was the run started with --out {}?)", checkpoint_file_name,
+                                                      dir.string(), dir.string())});
+  throw CaseErrors(std::move(problems));
+}
+
+/// Refuse a checkpoint whose case differs from `case_text`, naming every changed key, unless
+/// `force` and every change is safe (change_is_safe); warn about the accepted ones.
+void check_resumable(const CheckpointFile& f, const std::string& case_text, bool force) {
+  if (f.meta("program_version") != DELTAPLUS_VERSION)
+    fmt::print(stderr, "warning: {} was written by deltaplus {}, this is {}: the run continues, but not bit for bit\n",
+               f.source(), f.meta("program_version"), DELTAPLUS_VERSION);
+  const auto changes = case_changes(f.case_toml(), case_text);
+  if (changes.empty()) return;
+  bool all_safe = true;
+  for (const auto& ch : changes) all_safe = all_safe && change_is_safe(ch.key);
+  auto value = [](const std::string& v) { return v.empty() ? std::string("(absent)") : v; };
+  if (force && all_safe) {
+    for (const auto& ch : changes)
+      fmt::print(stderr, "warning: resuming with {} = {} (the checkpoint's case has {})\n", ch.key, value(ch.new_value),
+                 value(ch.old_value));
+    return;
+  }
+  std::vector<CaseProblem> problems;
+  for (const auto& ch : changes)
+    problems.push_back({f.source(), 0, ch.key,
+                        fmt::format("the case differs from the checkpoint's: {} here, {} in the checkpoint{}", value(ch.new_value),
+                                    value(ch.old_value),
+                                    change_is_safe(ch.key) ? (force ? "" : " (--force accepts this change)")
+                                                           : " (a resumed run cannot change it, even with --force)")});
+  throw CaseErrors(std::move(problems));
 }
 
 class Progress {
@@ -153,74 +299,132 @@ std::string particle_summary(const State<D>& s) {
 template <int D>
 int run_case_d(const Case& c, const RunOptions& opts) {
   set_threads(opts.threads);
+  const bool resume = !opts.resume_dir.empty();
+  const std::string case_text = case_to_toml(c);
+  std::optional<CheckpointFile> checkpoint;
+  if (resume) {
+    checkpoint = open_checkpoint(opts.resume_dir);
+    check_resumable(*checkpoint, case_text, opts.force);
+  }
   Simulation<D> sim(c);  // geometry errors surface here, before anything is written
+  auto& s = sim.state();
+  RunCursor cursor;
+  if (checkpoint) {
+    StepStats stats;
+    try {
+      decode_checkpoint(*checkpoint, s, stats, cursor);
+    } catch (const CheckpointError& e) {
+      throw CaseErrors({{"--resume", 0, "", e.what()}});
+    }
+    sim.integrator().restore(s, stats);
+  }
   const fs::path dir = opts.out_dir;
-  prepare_output_dir(dir);
-  write_file_atomic(dir / "case.toml", [&](std::ostream& o) { o << case_to_toml(c); });
-  std::ofstream log(dir / "run.log");
+  prepare_output_dir(dir, resume, static_cast<long>(cursor.frame));
+  write_file_atomic(dir / "case.toml", [&](std::ostream& o) { o << case_text; });
+  LogFile log(dir / "run.log", resume);
   auto say = [&](const std::string& line) {
-    log << line << '\n';
-    log.flush();
+    log.line(line);
     if (!opts.quiet) fmt::print("{}\n", line);
   };
 
-  auto& s = sim.state();
   say(fmt::format("deltaplus {} — case '{}' ({}D) from {}", DELTAPLUS_VERSION, c.info.name, D, c.file));
+  if (checkpoint)
+    say(fmt::format("  resumed from {} at t = {:.6g} s, step {}", checkpoint->source(), s.time, s.step));
   say(particle_summary(s));
   say(fmt::format("  dx = {:g}, h = {:g}, c0 = {:g}, rho0 = {:g}, nu = {:g}, alpha = {:g}, delta = {:g}, shifting = {}, TIC = {}",
                   c.resolution.dx, c.h(), c.physics.c0, c.physics.rho0, c.physics.nu, c.physics.alpha, c.physics.delta,
                   c.shifting.mode, c.physics.tic ? "on" : "off"));
-  say(fmt::format("  initial dt = {:.4g} s, about {} steps to t = {:g} s, {} threads", s.dt, estimate_steps<D>(c, s.dt), c.time.end,
-                  max_threads()));
+  say(fmt::format("  initial dt = {:.4g} s, about {} steps to t = {:g} s, {} threads", s.dt_initial,
+                  estimate_steps<D>(c, s.dt_initial), c.time.end, max_threads()));
   say(fmt::format("  output: {}", fs::absolute(dir).string()));
 
-  RunOutput<D> out(c, dir);
-  out.write_frame(sim);
-  out.write_probes(s);
+  RunOutput<D> out(c, dir, s, checkpoint ? &cursor : nullptr);
   const double interval = output_interval(c);
-  double next_output = interval;
-  double next_probe = c.time.probe_interval;
-  Progress progress(!opts.quiet, c.time.end);
+  if (!checkpoint) {
+    out.write_frame(sim);
+    out.write_probes(s);
+    cursor.next_output = interval;
+    cursor.next_probe = c.time.probe_interval;
+  }
+  checkpoint.reset();  // its bytes are not needed any more
+
   const auto wall_start = std::chrono::steady_clock::now();
+  auto last_save_wall = wall_start;
+  std::int64_t last_save_step = resume ? s.step : -1;
+  const std::int64_t first_step = s.step;
+  // The checkpoint only reads the state: writing one (or not) never changes the run.
+  auto save_checkpoint = [&] {
+    ScopedTimer t(sim.integrator().timers(), Stage::output);
+    cursor.frame = out.frames();
+    write_checkpoint_file(dir, encode_checkpoint(s, sim.integrator().stats(), cursor, case_text));
+    last_save_step = s.step;
+    last_save_wall = std::chrono::steady_clock::now();
+  };
+  const double save_seconds = 60.0 * c.checkpoint.every_minutes;
+
+  StopSignals signals;
+  Progress progress(!opts.quiet, c.time.end);
   int code = exit_ok;
   while (s.time < c.time.end - 1e-12) {
-    const std::string problem = sim.advance(std::min(c.time.end, next_output));
+    const bool asked = opts.stop_at_step > 0 && s.step >= opts.stop_at_step;
+    if (const int sig = StopSignals::received(); sig != 0 || asked) {
+      progress.finish();
+      if (last_save_step != s.step) save_checkpoint();
+      const std::string why = sig ? fmt::format("interrupted ({})", sig == SIGINT ? "SIGINT" : "SIGTERM")
+                                  : std::string("stopped as asked (--stop-at-step)");
+      const std::string msg = fmt::format("{} at t = {:.6g} s, step {}: checkpoint written to {}", why, s.time, s.step,
+                                          (dir / checkpoint_file_name).string());
+      log.line("  " + msg);
+      fmt::print(stderr, "{}\n  resume with: deltaplus run --resume {}\n", msg, dir.string());
+      code = exit_interrupted;
+      break;
+    }
+    const std::string problem = sim.advance(std::min(c.time.end, cursor.next_output));
     if (!problem.empty()) {
       progress.finish();
-      out.write_frame(sim);
-      fmt::print(stderr, "error: {}\n  the last good state (t = {:.6g} s) is in {}\n", problem, s.time, dir.string());
-      log << "error: " << problem << '\n';
+      if (!out.has_frame_at(s.time)) out.write_frame(sim);
+      save_checkpoint();
+      fmt::print(stderr, "error: {}\n  the last good state (t = {:.6g} s, step {}) is in {} ({}, particles_{:06d}.vtp)\n", problem,
+                 s.time, s.step, dir.string(), checkpoint_file_name, out.frames() - 1);
+      log.line("error: " + problem);
       code = exit_unstable;
       break;
     }
-    if (s.time >= next_probe - 1e-12) {
+    if (s.time >= cursor.next_probe - 1e-12) {
       out.write_probes(s);
-      next_probe = s.time + c.time.probe_interval;
+      cursor.next_probe = s.time + c.time.probe_interval;
     }
-    if (s.time >= next_output - 1e-12 || s.time >= c.time.end - 1e-12) {
+    if (s.time >= cursor.next_output - 1e-12 || s.time >= c.time.end - 1e-12) {
       ScopedTimer t(sim.integrator().timers(), Stage::output);
       out.write_frame(sim);
-      next_output += interval;
+      cursor.next_output += interval;
     }
+    const bool by_steps = c.checkpoint.every_steps > 0 && s.step % c.checkpoint.every_steps == 0;
+    const bool by_time = save_seconds > 0.0 &&
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_save_wall).count() >= save_seconds;
+    if (by_steps || by_time) save_checkpoint();
     progress.update(s.time, s.step);
   }
+  if (code == exit_ok && last_save_step != s.step) save_checkpoint();
   progress.update(s.time, s.step, true);
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  say(fmt::format("  {} steps in {:.2f} s wall clock ({:.1f} steps/s, {:.3g} particle-steps/s), {} frames", s.step, wall,
-                  s.step / std::max(wall, 1e-9), s.step * static_cast<double>(s.fluid.size()) / std::max(wall, 1e-9), out.frames()));
+  const auto steps = static_cast<double>(s.step - first_step);
+  say(fmt::format("  {} steps{} in {:.2f} s wall clock ({:.1f} steps/s, {:.3g} particle-steps/s), {} frames", s.step - first_step,
+                  resume ? fmt::format(" (to step {})", s.step) : std::string(), wall, steps / std::max(wall, 1e-9),
+                  steps * static_cast<double>(s.fluid.size()) / std::max(wall, 1e-9), out.frames()));
   // Pairs within the support (2h) visited by every sweep of every stage (neighbour-list counters).
   const double pairs = static_cast<double>(sim.integrator().pairs_visited(s));
   say(fmt::format("  neighbour pairs visited: {:.4g} ({:.1f} per particle-step, {:.3g} pairs/s)", pairs,
-                  pairs / std::max(1.0, s.step * static_cast<double>(s.fluid.size())), pairs / std::max(wall, 1e-9)));
+                  pairs / std::max(1.0, steps * static_cast<double>(s.fluid.size())), pairs / std::max(wall, 1e-9)));
   auto& timers = sim.integrator().timers();
   say("  time per stage:");
   for (int k = 0; k < static_cast<int>(Stage::count); ++k)
     say(fmt::format("    {:<28} {:9.3f} s  {:5.1f} %", stage_names[k], timers.seconds[k],
                     100.0 * timers.seconds[k] / std::max(timers.total(), 1e-12)));
 
-  if (c.output.vtk && c.output.snapshots != "none") {
+  if (code != exit_interrupted && c.output.vtk && c.output.snapshots != "none") {
     std::string err;
     if (render_snapshots(dir, c.output.snapshot_field, c.output.snapshots, &err))
       say(fmt::format("  snapshots: {}", (fs::absolute(dir) / "snapshots").string()));
@@ -250,6 +454,16 @@ CheckReport check_case_d(const Case& c) {
 }  // namespace
 
 CheckReport check_case(const Case& c) { return c.info.dimension == 3 ? check_case_d<3>(c) : check_case_d<2>(c); }
+
+std::string checkpoint_case_text(const std::string& dir, std::string* source) {
+  const CheckpointFile f = open_checkpoint(dir);
+  if (source) *source = f.source();
+  try {
+    return f.case_toml();
+  } catch (const CheckpointError& e) {
+    throw CaseErrors({{"--resume", 0, "", e.what()}});
+  }
+}
 
 int run_case(const Case& c, const RunOptions& opts) {
   return c.info.dimension == 3 ? run_case_d<3>(c, opts) : run_case_d<2>(c, opts);

@@ -23,6 +23,7 @@ struct RunOptions {
   bool quiet = false;        ///< no progress line, no summary
   std::string resume_dir;    ///< continue the run found there (checkpoint)
   bool force = false;        ///< accept a checkpoint whose case differs where safe
+  std::int64_t stop_at_step = 0;  ///< > 0: stop as if interrupted once the run reaches this step
 };
 
 struct CheckReport {
@@ -37,7 +38,14 @@ struct CheckReport {
 /// Build the particles of a case (throws CaseErrors on geometry problems) and report.
 CheckReport check_case(const Case& c);
 
-/// Run a case to its end time. Throws CaseErrors for geometry problems (before anything is
+/// The resolved case text stored in the checkpoint of the run in `dir` (checkpoint.bin, or
+/// checkpoint.prev.bin if that one is damaged): what `run --resume DIR` runs when given no
+/// CASE. Throws CaseErrors when there is no usable checkpoint.
+std::string checkpoint_case_text(const std::string& dir, std::string* source = nullptr);
+
+/// Run a case to its end time (or, with opts.resume_dir, continue the run whose checkpoint
+/// is there: refused, with CaseErrors naming the keys, where the case differs from the
+/// checkpoint's, unless opts.force and every change is safe — io/checkpoint.hpp). Throws CaseErrors for geometry problems (before anything is
 /// written); returns an ExitCode.
 int run_case(const Case& c, const RunOptions& opts);
 

@@ -1,0 +1,388 @@
+#include "deltaplus/io/checkpoint.hpp"
+
+#include <bit>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "deltaplus/io/atomic_file.hpp"
+
+namespace dp {
+
+static_assert(std::endian::native == std::endian::little, "the checkpoint format is little-endian");
+
+namespace {
+
+constexpr char magic[8] = {'D', 'P', 'C', 'H', 'K', 'P', 'T', '\0'};
+constexpr std::size_t header_size = 32;
+
+/// Appends raw little-endian values and sections.
+class Bytes {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    raw(&v, sizeof(T));
+  }
+  void raw(const void* p, std::size_t n) { out_.append(static_cast<const char*>(p), n); }
+
+  /// One array: element size, count, elements (Eigen fixed-size vectors are plain doubles).
+  template <class Vec>
+  void array(const Vec& a) {
+    using T = typename Vec::value_type;
+    put(static_cast<std::uint32_t>(sizeof(T)));
+    put(static_cast<std::uint64_t>(a.size()));
+    if (!a.empty()) raw(a.data(), a.size() * sizeof(T));
+  }
+
+  void section(std::string_view tag, const Bytes& body) {
+    raw(tag.data(), 4);
+    put(static_cast<std::uint64_t>(body.out_.size()));
+    out_ += body.out_;
+  }
+
+  [[nodiscard]] const std::string& str() const { return out_; }
+
+ private:
+  std::string out_;
+};
+
+/// Reads what Bytes wrote, every read bounds-checked.
+class Reader {
+ public:
+  Reader(std::string_view data, std::string what) : data_(data), what_(std::move(what)) {}
+
+  void raw(void* p, std::size_t n) {
+    if (n > data_.size() - pos_) throw CheckpointError(fmt::format("{}: section ends early (truncated)", what_));
+    std::memcpy(p, data_.data() + pos_, n);
+    pos_ += n;
+  }
+  template <class T>
+  T get() {
+    T v;
+    raw(&v, sizeof(T));
+    return v;
+  }
+
+  template <class Vec>
+  void array(Vec& a, std::string_view name) {
+    using T = typename Vec::value_type;
+    const auto elem = get<std::uint32_t>();
+    const auto count = get<std::uint64_t>();
+    if (elem != sizeof(T))
+      throw CheckpointError(fmt::format("{}: {} has {}-byte elements, this build expects {}", what_, name, elem, sizeof(T)));
+    if (count > (data_.size() - pos_) / sizeof(T))
+      throw CheckpointError(fmt::format("{}: {} ends early (truncated)", what_, name));
+    a.resize(count);
+    if (count) raw(a.data(), count * sizeof(T));
+  }
+
+  void done() const {
+    if (pos_ != data_.size()) throw CheckpointError(fmt::format("{}: {} unexpected bytes at the end", what_, data_.size() - pos_));
+  }
+
+ private:
+  std::string_view data_;
+  std::string what_;
+  std::size_t pos_ = 0;
+};
+
+template <class Set>
+std::size_t array_count(Set& set) {
+  std::size_t n = 0;
+  set.for_each_array([&](auto&) { ++n; });
+  return n;
+}
+
+template <class Set>
+void put_arrays(Bytes& b, const Set& set) {
+  auto& s = const_cast<Set&>(set);  // for_each_array is non-const; nothing is modified here
+  b.put(static_cast<std::uint32_t>(array_count(s)));
+  s.for_each_array([&](const auto& a) { b.array(a); });
+}
+
+template <class Set>
+void get_arrays(Reader& r, Set& set, std::string_view what) {
+  const auto n = r.get<std::uint32_t>();
+  if (n != array_count(set))
+    throw CheckpointError(fmt::format("{} holds {} arrays, this build {} (written by another format)", what, n, array_count(set)));
+  int k = 0;
+  set.for_each_array([&](auto& a) { r.array(a, fmt::format("{} array {}", what, k++)); });
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+CheckpointFile CheckpointFile::parse(std::string bytes, const std::string& source) {
+  CheckpointFile f;
+  f.source_ = source;
+  if (bytes.size() < header_size || std::memcmp(bytes.data(), magic, sizeof magic) != 0)
+    throw CheckpointError(bytes.size() < sizeof magic || std::memcmp(bytes.data(), magic, sizeof magic) != 0
+                              ? fmt::format("{}: not a deltaplus checkpoint", source)
+                              : fmt::format("{}: truncated header", source));
+  std::uint32_t version = 0, dim = 0;
+  std::uint64_t size = 0, sum = 0;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  std::memcpy(&dim, bytes.data() + 12, 4);
+  std::memcpy(&size, bytes.data() + 16, 8);
+  std::memcpy(&sum, bytes.data() + 24, 8);
+  if (version != checkpoint_format_version)
+    throw CheckpointError(fmt::format("{}: checkpoint format version {}, this deltaplus reads version {}", source, version,
+                                      checkpoint_format_version));
+  if (dim != 2 && dim != 3) throw CheckpointError(fmt::format("{}: dimension {} (corrupt header)", source, dim));
+  if (size != bytes.size() - header_size)
+    throw CheckpointError(fmt::format("{}: {} payload bytes, the header says {} ({})", source, bytes.size() - header_size, size,
+                                      size > bytes.size() - header_size ? "truncated" : "trailing bytes"));
+  const std::string_view payload(bytes.data() + header_size, size);
+  if (fnv1a64(payload) != sum) throw CheckpointError(fmt::format("{}: checksum mismatch (the file is corrupt)", source));
+  for (std::size_t at = 0; at < payload.size();) {
+    if (payload.size() - at < 12) throw CheckpointError(fmt::format("{}: torn section header", source));
+    const std::string tag(payload.substr(at, 4));
+    std::uint64_t len = 0;
+    std::memcpy(&len, payload.data() + at + 4, 8);
+    at += 12;
+    if (len > payload.size() - at) throw CheckpointError(fmt::format("{}: section {} ends early", source, tag));
+    f.sections_[tag] = {header_size + at, static_cast<std::size_t>(len)};
+    at += len;
+  }
+  f.version_ = version;
+  f.dimension_ = static_cast<int>(dim);
+  f.bytes_ = std::move(bytes);
+  return f;
+}
+
+CheckpointFile CheckpointFile::read(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointError(fmt::format("cannot read {}: {}", path.string(), std::strerror(errno)));
+  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw CheckpointError(fmt::format("cannot read {}", path.string()));
+  return parse(std::move(bytes), path.string());
+}
+
+bool CheckpointFile::has(std::string_view tag) const { return sections_.find(tag) != sections_.end(); }
+
+std::string_view CheckpointFile::section(std::string_view tag) const {
+  const auto it = sections_.find(tag);
+  if (it == sections_.end()) throw CheckpointError(fmt::format("{}: no {} section", source_, tag));
+  return std::string_view(bytes_).substr(it->second.first, it->second.second);
+}
+
+std::string CheckpointFile::meta(const std::string& key) const {
+  if (!has("META")) return {};
+  std::istringstream in{std::string(section("META"))};
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key + "=", 0) == 0) return line.substr(key.size() + 1);
+  return {};
+}
+
+template <int D>
+std::string encode_checkpoint(const State<D>& s, const StepStats& stats, const RunCursor& cursor, const std::string& case_toml) {
+  Bytes payload;
+  {
+    Bytes b;
+    const std::string meta = fmt::format("program_version={}\n", DELTAPLUS_VERSION);
+    b.raw(meta.data(), meta.size());
+    payload.section("META", b);
+  }
+  {
+    Bytes b;
+    b.raw(case_toml.data(), case_toml.size());
+    payload.section("CASE", b);
+  }
+  {
+    Bytes b;
+    b.put(s.time);
+    b.put(s.dt);
+    b.put(static_cast<std::int64_t>(s.step));
+    b.put(s.dt_initial);
+    payload.section("TIME", b);
+  }
+  {
+    Bytes b;
+    b.put(cursor.next_output);
+    b.put(cursor.next_probe);
+    b.put(cursor.frame);
+    payload.section("RUNC", b);
+  }
+  {
+    Bytes b;
+    b.put(static_cast<std::uint64_t>(stats.singular_L));
+    b.put(static_cast<std::uint64_t>(stats.surface.surface));
+    b.put(static_cast<std::uint64_t>(stats.surface.region));
+    b.put(stats.shift.max_shift);
+    b.put(stats.shift.mean_shift);
+    b.put(static_cast<std::uint64_t>(stats.shift.capped));
+    payload.section("STAT", b);
+  }
+  {
+    Bytes b;
+    b.put(s.fluid.spacing);
+    put_arrays(b, s.fluid);
+    payload.section("FLUI", b);
+  }
+  {
+    Bytes b;
+    b.put(s.ghosts.volume);
+    put_arrays(b, s.ghosts);
+    payload.section("GHOS", b);
+  }
+  {
+    Bytes b;
+    b.array(s.fluid_grid.built_pos);
+    payload.section("GRID", b);
+  }
+  Bytes file;
+  file.raw(magic, sizeof magic);
+  file.put(checkpoint_format_version);
+  file.put(static_cast<std::uint32_t>(D));
+  file.put(static_cast<std::uint64_t>(payload.str().size()));
+  file.put(fnv1a64(payload.str()));
+  std::string out = file.str();
+  out += payload.str();
+  return out;
+}
+
+template <int D>
+void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, RunCursor& cursor) {
+  if (f.dimension() != D)
+    throw CheckpointError(fmt::format("{}: a {}D checkpoint, the case is {}D", f.source(), f.dimension(), D));
+  {
+    Reader r(f.section("TIME"), f.source() + " TIME");
+    s.time = r.get<double>();
+    s.dt = r.get<double>();
+    s.step = r.get<std::int64_t>();
+    s.dt_initial = r.get<double>();
+    r.done();
+  }
+  {
+    Reader r(f.section("RUNC"), f.source() + " RUNC");
+    cursor.next_output = r.get<double>();
+    cursor.next_probe = r.get<double>();
+    cursor.frame = r.get<std::int64_t>();
+    r.done();
+  }
+  {
+    Reader r(f.section("STAT"), f.source() + " STAT");
+    stats.singular_L = r.get<std::uint64_t>();
+    stats.surface.surface = r.get<std::uint64_t>();
+    stats.surface.region = r.get<std::uint64_t>();
+    stats.shift.max_shift = r.get<double>();
+    stats.shift.mean_shift = r.get<double>();
+    stats.shift.capped = r.get<std::uint64_t>();
+    r.done();
+  }
+  const std::size_t n_ghosts = s.ghosts.size();
+  {
+    Reader r(f.section("FLUI"), f.source() + " FLUI");
+    s.fluid.spacing = r.get<double>();
+    get_arrays(r, s.fluid, "the fluid");
+    r.done();
+  }
+  {
+    Reader r(f.section("GHOS"), f.source() + " GHOS");
+    s.ghosts.volume = r.get<double>();
+    get_arrays(r, s.ghosts, "the ghosts");
+    r.done();
+  }
+  if (s.ghosts.size() != n_ghosts)
+    throw CheckpointError(fmt::format("{}: {} ghosts, the case builds {}", f.source(), s.ghosts.size(), n_ghosts));
+  bool consistent = true;
+  s.fluid.for_each_array([&](auto& a) { consistent = consistent && (a.empty() || a.size() == s.fluid.size()); });
+  s.ghosts.for_each_array([&](auto& a) { consistent = consistent && (a.empty() || a.size() == n_ghosts); });
+  {
+    Reader r(f.section("GRID"), f.source() + " GRID");
+    r.array(s.fluid_grid.built_pos, "the grid positions");
+    r.done();
+  }
+  if (!consistent || s.fluid_grid.built_pos.size() != s.fluid.size())
+    throw CheckpointError(fmt::format("{}: arrays of different lengths", f.source()));
+}
+
+void write_checkpoint_file(const std::filesystem::path& dir, const std::string& bytes) {
+  namespace fs = std::filesystem;
+  const fs::path current = dir / checkpoint_file_name, prev = dir / checkpoint_prev_name;
+  std::error_code ec;
+  if (fs::exists(current, ec)) {
+    // prev ← current before current is replaced: a link, renamed over the old prev (atomic).
+    const fs::path link = dir / (std::string(checkpoint_prev_name) + ".link");
+    fs::remove(link, ec);
+    fs::create_hard_link(current, link, ec);
+    if (!ec) fs::rename(link, prev, ec);
+    if (ec) {  // a file system without hard links: copy instead
+      std::ifstream in(current, std::ios::binary);
+      write_file_atomic(prev, std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()});
+    }
+  }
+  write_file_atomic(current, bytes);
+}
+
+namespace {
+
+/// "table.key" → value for every key line of a case_to_toml text; items of arrays of tables
+/// are numbered from 0 ("walls[1].slip").
+std::vector<std::pair<std::string, std::string>> flatten(const std::string& toml) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::map<std::string, int> items;
+  std::string prefix;
+  std::istringstream in(toml);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line.rfind("[[", 0) == 0) {
+      const std::string name = line.substr(2, line.find("]]") - 2);
+      prefix = fmt::format("{}[{}].", name, items[name]++);
+    } else if (line[0] == '[') {
+      prefix = line.substr(1, line.find(']') - 1) + ".";
+    } else if (const auto eq = line.find(" = "); eq != std::string::npos) {
+      out.emplace_back(prefix + line.substr(0, eq), line.substr(eq + 3));
+    } else {
+      out.emplace_back(prefix + line, "");
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<CaseChange> case_changes(const std::string& old_toml, const std::string& new_toml) {
+  const auto a = flatten(old_toml), b = flatten(new_toml);
+  std::map<std::string, std::string> old_map(a.begin(), a.end()), new_map(b.begin(), b.end());
+  std::vector<CaseChange> changes;
+  for (const auto& [k, v] : b) {
+    const auto it = old_map.find(k);
+    if (it == old_map.end()) changes.push_back({k, "", v});
+    else if (it->second != v) changes.push_back({k, it->second, v});
+  }
+  for (const auto& [k, v] : a)
+    if (!new_map.count(k)) changes.push_back({k, v, ""});
+  return changes;
+}
+
+bool change_is_safe(const std::string& key) {
+  static const char* const safe[] = {"case.description", "time.end", "time.output_interval", "time.probe_interval",
+                                     "output.",          "guard.",   "checkpoint."};
+  for (const char* s : safe) {
+    const std::string_view p(s);
+    if (p.back() == '.' ? key.rfind(p, 0) == 0 : key == p) return true;
+  }
+  return false;
+}
+
+template std::string encode_checkpoint<2>(const State<2>&, const StepStats&, const RunCursor&, const std::string&);
+template std::string encode_checkpoint<3>(const State<3>&, const StepStats&, const RunCursor&, const std::string&);
+template void decode_checkpoint<2>(const CheckpointFile&, State<2>&, StepStats&, RunCursor&);
+template void decode_checkpoint<3>(const CheckpointFile&, State<3>&, StepStats&, RunCursor&);
+
+}  // namespace dp

@@ -1,0 +1,116 @@
+#pragma once
+// Checkpoints: the complete state of a run in one versioned, checksummed binary file, from
+// which `deltaplus run --resume DIR` continues bit for bit as if never stopped.
+//
+// File layout (all integers and doubles little-endian, as the host writes them):
+//
+//   offset  0  magic      8 bytes "DPCHKPT\0"
+//           8  u32        format version (checkpoint_format_version)
+//          12  u32        dimension (2 or 3)
+//          16  u64        payload size in bytes
+//          24  u64        FNV-1a 64 of the payload
+//          32  payload    a sequence of sections: tag (4 ASCII bytes), u64 length, bytes
+//
+// Sections (a reader skips tags it does not know, so new ones — free bodies — can be added
+// without breaking older files; a changed layout of an existing one bumps the version):
+//   META  text "key=value" lines: program_version, case_name
+//   CASE  the resolved case (case_to_toml), compared with the case a resumed run is given
+//   TIME  f64 time, f64 dt, i64 step, f64 dt_initial
+//   RUNC  f64 next_output, f64 next_probe, i64 frame (the run loop's cursor)
+//   STAT  the integrator's last StepStats (u64 singular_L, u64 surface, u64 region,
+//         f64 max_shift, f64 mean_shift, u64 capped): the diagnostics columns
+//   FLUI  f64 spacing, u32 array count, then per array (FluidParticles::for_each_array
+//         order): u32 element size, u64 element count, the raw elements
+//   GHOS  f64 volume, then the ghost arrays as in FLUI
+//   GRID  the fluid grid's positions at its last sort (one array as in FLUI): the
+//         neighbour lists are rebuilt from them exactly as they were (Integrator::restore)
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "deltaplus/sim/state.hpp"
+#include "deltaplus/time/integrator.hpp"
+
+namespace dp {
+
+inline constexpr std::uint32_t checkpoint_format_version = 1;
+inline constexpr char checkpoint_file_name[] = "checkpoint.bin";
+inline constexpr char checkpoint_prev_name[] = "checkpoint.prev.bin";
+
+/// A checkpoint that cannot be used: unreadable, corrupt, truncated, wrong version or kind.
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The run loop's own state: when the next outputs are due and how many frames exist.
+struct RunCursor {
+  double next_output = 0.0;
+  double next_probe = 0.0;
+  std::int64_t frame = 0;
+};
+
+/// FNV-1a, 64 bits (Fowler–Noll–Vo): the payload checksum.
+std::uint64_t fnv1a64(std::string_view bytes);
+
+/// A verified checkpoint file: header checked (magic, version, size, checksum), sections
+/// indexed by tag.
+class CheckpointFile {
+ public:
+  /// Parse and verify `bytes`; `source` names the file in messages. Throws CheckpointError.
+  static CheckpointFile parse(std::string bytes, const std::string& source);
+  /// Read and verify a file. Throws CheckpointError.
+  static CheckpointFile read(const std::filesystem::path& path);
+
+  [[nodiscard]] int dimension() const { return dimension_; }
+  [[nodiscard]] std::uint32_t version() const { return version_; }
+  [[nodiscard]] const std::string& source() const { return source_; }
+  /// The payload of section `tag`; throws CheckpointError if there is none.
+  [[nodiscard]] std::string_view section(std::string_view tag) const;
+  [[nodiscard]] bool has(std::string_view tag) const;
+  /// A META value ("" if absent).
+  [[nodiscard]] std::string meta(const std::string& key) const;
+  [[nodiscard]] std::string case_toml() const { return std::string(section("CASE")); }
+
+ private:
+  std::string bytes_, source_;
+  std::uint32_t version_ = 0;
+  int dimension_ = 0;
+  std::map<std::string, std::pair<std::size_t, std::size_t>, std::less<>> sections_;  ///< offset, size
+};
+
+/// The bytes of a checkpoint of `s`.
+template <int D>
+std::string encode_checkpoint(const State<D>& s, const StepStats& stats, const RunCursor& cursor,
+                              const std::string& case_toml);
+
+/// Load a checkpoint into `s`, a State built from the same case (its particle counts and
+/// array layout must match; throws CheckpointError naming what differs).
+template <int D>
+void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, RunCursor& cursor);
+
+/// Write `bytes` as DIR/checkpoint.bin through write_file_atomic, keeping the one it
+/// replaces as DIR/checkpoint.prev.bin (a hard link made before the new file is complete,
+/// so at every instant both names hold a complete checkpoint once two were written).
+void write_checkpoint_file(const std::filesystem::path& dir, const std::string& bytes);
+
+/// One key of the resolved case whose value differs between two case texts.
+struct CaseChange {
+  std::string key;       ///< dotted, as --set takes it: "time.end", "walls[0].slip"
+  std::string old_value, new_value;  ///< "" where the key is absent on that side
+};
+
+/// The keys that differ between two case_to_toml texts, in the order of the new text.
+std::vector<CaseChange> case_changes(const std::string& old_toml, const std::string& new_toml);
+
+/// Whether a resumed run may take a new value of `key` (with --force) without its state
+/// becoming inconsistent: the end time, output and probe intervals, output options, guard
+/// values, checkpoint intervals and the description. Physics, geometry, resolution,
+/// particles, probes (the probes.csv columns) and the integrator's settings are not.
+bool change_is_safe(const std::string& key);
+
+}  // namespace dp
