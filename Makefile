@@ -37,7 +37,9 @@ fuzz: deps
 	@DELTAPLUS_WITH_FUZZ=1 bash scripts/install-deps.sh
 	@cmake --preset fuzz >/dev/null
 	@cmake --build --preset fuzz -j $(JOBS) --target fuzz_case_reader
-	@build/fuzz/fuzz/fuzz_case_reader -max_total_time=$${FUZZ_SECONDS:-60} fuzz/corpus
+	@mkdir -p build/fuzz/corpus
+	@build/fuzz/fuzz/fuzz_case_reader -max_total_time=$${FUZZ_SECONDS:-60} -timeout=10 -rss_limit_mb=2048 \
+		-dict=fuzz/case.dict build/fuzz/corpus build/fuzz/fuzz/seeds fuzz/corpus
 
 clean:
 	rm -rf build

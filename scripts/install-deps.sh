@@ -12,7 +12,7 @@ packages=(
 )
 # Sanitizer and fuzzer runtimes (clang's libFuzzer) for `make fuzz`.
 if [[ "${DELTAPLUS_WITH_FUZZ:-0}" == 1 ]]; then
-  packages+=(clang libclang-rt-14-dev)
+  packages+=(clang libclang-rt-14-dev libomp-dev)  # libomp: clang's OpenMP, for the configure
 fi
 
 missing=()

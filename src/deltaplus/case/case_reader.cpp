@@ -154,7 +154,8 @@ double top_of(const FluidSpec& f) {
 /// The middle of a box's or polygon's bounding box.
 Vector middle_of(const FluidSpec& f) {
   if (f.shape == "box") {
-    Vector mid(f.min.size());
+    // min and max may differ in length when [case] dimension is invalid (not checked then).
+    Vector mid(std::min(f.min.size(), f.max.size()));
     for (std::size_t a = 0; a < mid.size(); ++a) mid[a] = 0.5 * (f.min[a] + f.max[a]);
     return mid;
   }
