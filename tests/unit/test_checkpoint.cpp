@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "deltaplus/case/case_reader.hpp"
+#include "deltaplus/core/parallel.hpp"
 #include "deltaplus/io/checkpoint.hpp"
 #include "deltaplus/sim/simulation.hpp"
 
@@ -59,7 +60,21 @@ void expect_refused(const std::string& bytes, const std::string& fragment) {
 
 }  // namespace
 
-TEST(Checkpoint, RoundTripRestoresEveryArrayAndTheContinuedRun) {
+/// One thread: fast on a loaded machine and under the sanitizers (thread-count independence
+/// is tests/physics/test_determinism.cpp's).
+class Checkpoint : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    threads_ = max_threads();
+    set_threads(1);
+  }
+  void TearDown() override { set_threads(threads_); }
+
+ private:
+  int threads_ = 0;
+};
+
+TEST_F(Checkpoint, RoundTripRestoresEveryArrayAndTheContinuedRun) {
   Simulation<2> a(small_case());
   advance(a, 13);  // between two sorts (every 20 steps): the neighbour lists are 13 steps old
   const RunCursor cursor{0.125, 0.0625, 7};
@@ -88,7 +103,7 @@ TEST(Checkpoint, RoundTripRestoresEveryArrayAndTheContinuedRun) {
   EXPECT_EQ(encoded(b), encoded(a));
 }
 
-TEST(Checkpoint, CorruptionTruncationAndVersionAreRefused) {
+TEST_F(Checkpoint, CorruptionTruncationAndVersionAreRefused) {
   Simulation<2> sim(small_case());
   const std::string good = encoded(sim);
   EXPECT_NO_THROW(CheckpointFile::parse(good, "ck.bin"));
@@ -112,7 +127,7 @@ TEST(Checkpoint, CorruptionTruncationAndVersionAreRefused) {
   expect_refused(torn, "ends early");
 }
 
-TEST(Checkpoint, UnknownSectionsAreSkipped) {
+TEST_F(Checkpoint, UnknownSectionsAreSkipped) {
   Simulation<2> sim(small_case());
   std::string bytes = encoded(sim);
   const std::string body = "a future free-body block";
@@ -132,7 +147,7 @@ TEST(Checkpoint, UnknownSectionsAreSkipped) {
   EXPECT_EQ(f.case_toml(), case_to_toml(sim.config()));
 }
 
-TEST(Checkpoint, ADifferentCaseIsRefusedAtDecode) {
+TEST_F(Checkpoint, ADifferentCaseIsRefusedAtDecode) {
   Simulation<2> sim(small_case());
   const CheckpointFile f = CheckpointFile::parse(encoded(sim), "ck.bin");
   Simulation<2> other(read_case("dambreak_martin_moyce", {"resolution.dx=0.1", "walls.0.max=[4.0, 2.5]"}));
@@ -141,7 +156,7 @@ TEST(Checkpoint, ADifferentCaseIsRefusedAtDecode) {
   EXPECT_THROW(decode_checkpoint(f, other.state(), stats, cursor), CheckpointError);
 }
 
-TEST(Checkpoint, WriteKeepsThePreviousOne) {
+TEST_F(Checkpoint, WriteKeepsThePreviousOne) {
   const fs::path dir = fs::temp_directory_path() / fmt::format("dp_checkpoint_test_{}", ::getpid());
   fs::create_directories(dir);
   write_checkpoint_file(dir, "first");
@@ -160,7 +175,7 @@ TEST(Checkpoint, WriteKeepsThePreviousOne) {
   fs::remove_all(dir);
 }
 
-TEST(Checkpoint, CaseChangesNameTheKeys) {
+TEST_F(Checkpoint, CaseChangesNameTheKeys) {
   const std::string a = case_to_toml(small_case());
   const std::string b = case_to_toml(read_case("dambreak_martin_moyce", {"resolution.dx=0.1", "output.vtk=false", "time.end=2.0",
                                                                          "walls.0.slip=\"no-slip\"", "physics.c0=50"}));

@@ -64,6 +64,7 @@ class RunOutput {
       if (c.output.vtk) {
         pvd_.load_existing();
         pvd_.truncate_after(s.time);
+        if (!pvd_.entries().empty()) last_frame_time_ = pvd_.entries().back().time;
       }
     }
   }
