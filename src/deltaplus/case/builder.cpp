@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 
+#include "deltaplus/bodies/body_shapes.hpp"
 #include "deltaplus/case/case_error.hpp"
 #include "deltaplus/particles/shapes.hpp"
 
@@ -212,6 +213,61 @@ State<D> build_state(const Case& c) {
     s.walls.push_back(info);
   }
 
+  // Bodies: ghosts on the lattice inside each body, within one kernel support of its surface;
+  // their positions are kept in the body frame. Fluid lattice points inside a body are dropped.
+  std::vector<Shape<D>> body_shapes;
+  for (std::size_t bi = 0; bi < c.bodies.size(); ++bi) {
+    const BodySpec& spec = c.bodies[bi];
+    const auto geom = body_geometry<D>(spec);
+    body_shapes.push_back(geom.shape);
+    RigidBody<D> body;
+    body.name = spec.name;
+    const double density = spec.density > 0.0 ? spec.density : s.params.rho0;
+    body.mass = spec.mass > 0.0 ? spec.mass : density * geom.props.measure;
+    body.inertia = spec.inertia > 0.0 ? spec.inertia : body.mass * geom.props.polar_moment / geom.props.measure;
+    body.x = geom.props.centroid;
+    body.theta = D == 2 ? spec.angle : 0.0;
+    for (int k = 0; k < RigidBody<D>::dofs; ++k) {
+      const std::string& m = spec.motion.at(k);
+      body.mode[k] = m == "free" ? DofMode::free : m == "prescribed" ? DofMode::prescribed : DofMode::fixed;
+      body.prescribed[k] = {spec.velocity.at(k), spec.amplitude.at(k), spec.frequency, spec.phase.at(k), spec.ramp_time};
+      if (D == 3 && k >= 3 && body.mode[k] != DofMode::fixed)
+        problem(spec.src, fmt::format("bodies[{}].motion", bi), "3D bodies do not rotate yet: the rotations must be \"fixed\"");
+    }
+    for (int k = 0; k < D; ++k) {
+      body.q0[k] = body.x[k];
+      if (body.mode[k] == DofMode::free) body.v[k] = spec.velocity.at(k);
+    }
+    if constexpr (D == 2) {
+      body.q0[2] = body.theta;
+      if (body.mode[2] == DofMode::free) body.omega = spec.velocity.at(2);
+    }
+    body.apply_prescribed(0.0);
+    const Mat<D> Rt = body.rotation().transpose();
+    const bool no_slip = spec.slip == "no-slip";
+    const auto owner = static_cast<std::int32_t>(-static_cast<long>(bi) - 1);
+    std::size_t count = 0;
+    lattice.for_each_in(geom.shape.lo, geom.shape.hi, [&](const Index& idx, const Vec<D>& x) {
+      if (!geom.shape.contains(x) || geom.shape.distance_to_surface(x) >= support) return;
+      if (!ghost_site.emplace(idx, g.pos.size()).second) return;
+      g.pos.push_back(x);
+      g.wall_vel.push_back(Vec<D>::Zero());
+      g.wall_acc.push_back(Vec<D>::Zero());
+      g.p.push_back(s.params.background_pressure);
+      g.rho.push_back(s.params.rho0);
+      g.visc_vel.push_back(Vec<D>::Zero());
+      g.no_slip.push_back(no_slip ? 1 : 0);
+      g.owner.push_back(owner);
+      g.id.push_back(static_cast<std::int64_t>(g.pos.size() - 1));
+      g.body_pos.push_back(Rt * (x - body.x));
+      ++count;
+    });
+    if (count == 0)
+      problem(spec.src, fmt::format("bodies[{}]", bi), fmt::format("holds no lattice point: the body is smaller than resolution.dx = {}", dx));
+    s.bodies.push_back(body);
+  }
+  if (!problems.empty()) throw CaseErrors(problems);
+
   // Fluid: lattice points inside each block; overlapping blocks share a site once.
   auto& f = s.fluid;
   f.spacing = dx;
@@ -231,6 +287,8 @@ State<D> build_state(const Case& c) {
       for (std::size_t wi = 0; wi < walls.size(); ++wi)
         if (walls[wi].in_solid(x)) { ++overlaps[wi]; in_wall = true; }
       if (in_wall) return;
+      for (const auto& bs : body_shapes)
+        if (bs.contains(x)) return;  // the body displaces the fluid
       if (!fluid_site.emplace(idx, f.pos.size()).second) return;
       Vec<D> u;
       double rho;

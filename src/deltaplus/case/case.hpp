@@ -102,6 +102,35 @@ struct WallSpec {
   SourceRef src;
 };
 
+/// A solid body filled with ghost particles (Bouscasse et al. 2013 for its force): fixed,
+/// moving with a prescribed motion, or free, degree of freedom by degree of freedom. In 2D the
+/// degrees of freedom are x, y and the rotation θ about the centre of mass (the shape's
+/// centroid). A prescribed degree of freedom follows
+/// q(t) = q0 + s(t) [v t + A sin(2π f t + φ) − A sin φ], s the smooth start of ramp_time.
+struct BodySpec {
+  std::string name;
+  std::string shape = "circle";   ///< "circle" | "box" | "polygon" | "naca"
+  Vector center;                  ///< circle, box: the centre
+  double radius = 0.0;            ///< circle
+  Vector size;                    ///< box: the side lengths
+  std::vector<Vector> vertices;   ///< polygon (2D), in the case's coordinates
+  std::string naca = "0012";      ///< naca: the 4-digit designation
+  double chord = 0.0;             ///< naca: the chord length
+  Vector leading_edge;            ///< naca: where the leading edge is (chord along +x before `angle`)
+  double angle = 0.0;             ///< initial rotation about the centroid [rad]
+  double density = 0.0;           ///< 0: the fluid's ρ0; sets mass and inertia from the shape
+  double mass = 0.0;              ///< > 0 overrides density × area
+  double inertia = 0.0;           ///< > 0 overrides the shape's polar moment about the centroid
+  std::string slip = "no-slip";   ///< viscous interaction with the fluid: "no-slip" | "free-slip"
+  std::vector<std::string> motion;  ///< per degree of freedom: "fixed" | "free" | "prescribed"
+  Vector velocity;                ///< per DoF: initial velocity (free) or the constant rate v (prescribed)
+  Vector amplitude;               ///< per DoF: A of the prescribed oscillation
+  Vector phase;                   ///< per DoF: φ [rad]
+  double frequency = 0.0;         ///< f of the prescribed oscillation [Hz]
+  double ramp_time = 0.0;         ///< smooth start of the prescribed motion (0: none)
+  SourceRef src;
+};
+
 struct ProbeSpec {
   std::string name;
   Vector position;                ///< pressure probe, SPH-interpolated from fluid only
@@ -146,6 +175,7 @@ struct Case {
   ShiftingSpec shifting;
   std::vector<FluidSpec> fluids;
   std::vector<WallSpec> walls;
+  std::vector<BodySpec> bodies;
   std::vector<ProbeSpec> probes;
   std::vector<GaugeSpec> gauges;
   OutputSpec output;

@@ -245,6 +245,73 @@ void read_wall(Section& s, Reader& r, WallSpec& w) {
   s.choice("slip", w.slip, schema::slips);
 }
 
+/// 2D: x, y and the rotation; 3D: three translations and three rotations.
+int degrees_of_freedom(int dim) { return dim == 3 ? 6 : 3; }
+
+void read_body(Section& s, Reader& r, BodySpec& b) {
+  s.only(schema::table("bodies").keys);
+  b.src = s.src();
+  s.text("name", b.name);
+  const bool shape_ok = s.choice("shape", b.shape, schema::body_shapes) || !s.get("shape");
+  const Range positive{0.0, Range{}.hi, true, false};
+  const Range non_negative{0.0};
+  auto only_for = [&](std::initializer_list<const char*> keys, const char* shape) {
+    for (auto k : keys)
+      if (shape_ok && b.shape != shape) s.reject(k, fmt::format("applies only to shape = \"{}\"", shape));
+  };
+  only_for({"radius"}, "circle");
+  only_for({"size"}, "box");
+  only_for({"vertices"}, "polygon");
+  only_for({"naca", "chord", "leading_edge"}, "naca");
+  if (shape_ok && b.shape != "circle" && b.shape != "box") s.reject("center", "applies to circles and boxes (the other shapes' reference point is their centroid)");
+  if (b.shape == "circle") {
+    if (s.require("center", " (a circle needs center and radius)")) s.vector("center", b.center, r.dim);
+    if (s.require("radius", " (a circle needs center and radius)")) s.number("radius", b.radius, positive);
+  } else if (b.shape == "box") {
+    if (s.require("center", " (a box needs center and size)")) s.vector("center", b.center, r.dim);
+    if (s.require("size", " (a box needs center and size)") && s.vector("size", b.size, r.dim))
+      for (double v : b.size)
+        if (!(v > 0)) s.problem("size", "every side length must be > 0");
+  } else if (b.shape == "polygon") {
+    if (s.require("vertices", " (a polygon needs vertices)")) read_polygon(s, r, b.vertices, "body");
+  } else if (b.shape == "naca") {
+    if (s.text("naca", b.naca) && (b.naca.size() != 4 || b.naca.find_first_not_of("0123456789") != std::string::npos))
+      s.problem("naca", "expected a 4-digit designation such as \"0012\"");
+    if (s.require("chord", " (a NACA profile needs chord and leading_edge)")) s.number("chord", b.chord, positive);
+    if (s.require("leading_edge", " (a NACA profile needs chord and leading_edge)")) s.vector("leading_edge", b.leading_edge, r.dim);
+  }
+  if (r.dim == 3 && shape_ok && b.shape != "box" && b.shape != "circle")
+    s.problem("shape", "in 3D a body is a box or a sphere (circle)");
+  s.number("angle", b.angle);
+  s.number("density", b.density, non_negative);
+  s.number("mass", b.mass, non_negative);
+  s.number("inertia", b.inertia, non_negative);
+  s.choice("slip", b.slip, schema::slips);
+  const int n = degrees_of_freedom(r.dim);
+  const std::string per_dof = r.dim == 3 ? " (one per degree of freedom: x, y, z, rx, ry, rz)" : " (one per degree of freedom: x, y, rotation)";
+  b.motion.assign(n, "fixed");
+  if (const toml::node* m = s.get("motion")) {
+    const toml::array* a = m->as_array();
+    if (!a || static_cast<int>(a->size()) != n) {
+      s.problem("motion", fmt::format("expected an array of {} words{}", n, per_dof));
+    } else {
+      for (int k = 0; k < n; ++k) {
+        const auto word = (*a)[k].value<std::string>();
+        if (!word || std::find(schema::body_motions.begin(), schema::body_motions.end(), *word) == schema::body_motions.end())
+          s.problem("motion", fmt::format("element {}: expected one of \"fixed\", \"free\", \"prescribed\"", k));
+        else
+          b.motion[k] = *word;
+      }
+    }
+  }
+  for (auto [key, vec] : {std::pair{"velocity", &b.velocity}, {"amplitude", &b.amplitude}, {"phase", &b.phase}}) {
+    vec->assign(n, 0.0);
+    s.vector(key, *vec, n, per_dof);
+  }
+  s.number("frequency", b.frequency, non_negative);
+  s.number("ramp_time", b.ramp_time, non_negative);
+}
+
 void read_probe(Section& s, Reader& r, ProbeSpec& p) {
   s.only(schema::table("probes").keys);
   p.src = s.src();
@@ -347,6 +414,7 @@ Case read_table(const toml::table& root, Reader& r, const std::string& default_n
   read_shifting(Section(r, root.get("shifting"), "shifting"), c.shifting);
   c.fluids = read_list<FluidSpec>(r, root, "fluid", "fluid", true, read_fluid);
   c.walls = read_list<WallSpec>(r, root, "walls", "wall", false, read_wall);
+  c.bodies = read_list<BodySpec>(r, root, "bodies", "body", false, read_body);
   c.probes = read_list<ProbeSpec>(r, root, "probes", "probe", false, read_probe);
   c.gauges = read_list<GaugeSpec>(r, root, "gauges", "gauge", false, read_gauge);
   read_output(Section(r, root.get("output"), "output"), c.output);

@@ -30,6 +30,10 @@ inline const std::vector<Table>& tables() {
        {"name", "shape", "min", "max", "vertices", "center", "radius", "velocity",
         "velocity_gradient", "profile", "amplitude", "wavelength", "hydrostatic", "surface"}},
       {"walls", true, {"name", "shape", "min", "max", "top", "vertices", "velocity", "slip"}},
+      {"bodies", true,
+       {"name", "shape", "center", "radius", "size", "vertices", "naca", "chord", "leading_edge", "angle",
+        "density", "mass", "inertia", "slip", "motion", "velocity", "amplitude", "phase", "frequency",
+        "ramp_time"}},
       {"probes", true, {"name", "position"}},
       {"gauges", true, {"name", "position"}},
       {"output", false, {"vtk", "ghosts", "snapshot_field", "snapshots"}},
@@ -47,6 +51,8 @@ inline const Table& table(std::string_view name) {
 
 inline const Names fluid_shapes = {"box", "polygon", "circle"};
 inline const Names wall_shapes = {"box", "tank", "polygon"};
+inline const Names body_shapes = {"circle", "box", "polygon", "naca"};
+inline const Names body_motions = {"fixed", "free", "prescribed"};
 inline const Names slips = {"free-slip", "no-slip"};
 inline const Names profiles = {"none", "taylor_green"};
 inline const Names shifting_modes = {"deltaplus", "none"};

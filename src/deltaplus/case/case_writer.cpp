@@ -153,6 +153,34 @@ std::string case_to_toml(const Case& c) {
     w.key("slip", quoted(wall.slip));
   }
 
+  for (const BodySpec& body : c.bodies) {
+    w.list_item("bodies");
+    w.key("name", quoted(body.name));
+    w.key("shape", quoted(body.shape));
+    if (body.shape == "circle" || body.shape == "box") w.key("center", vector(body.center));
+    if (body.shape == "circle") w.key("radius", number(body.radius));
+    if (body.shape == "box") w.key("size", vector(body.size));
+    if (body.shape == "polygon") w.key("vertices", rows(body.vertices));
+    if (body.shape == "naca") {
+      w.key("naca", quoted(body.naca));
+      w.key("chord", number(body.chord));
+      w.key("leading_edge", vector(body.leading_edge));
+    }
+    w.key("angle", number(body.angle));
+    w.key("density", number(body.density));
+    w.key("mass", number(body.mass));
+    w.key("inertia", number(body.inertia));
+    w.key("slip", quoted(body.slip));
+    std::string motion = "[";
+    for (std::size_t k = 0; k < body.motion.size(); ++k) motion += (k ? ", " : "") + quoted(body.motion[k]);
+    w.key("motion", motion + "]");
+    w.key("velocity", vector(body.velocity));
+    w.key("amplitude", vector(body.amplitude));
+    w.key("phase", vector(body.phase));
+    w.key("frequency", number(body.frequency));
+    w.key("ramp_time", number(body.ramp_time));
+  }
+
   for (const ProbeSpec& probe : c.probes) {
     w.list_item("probes");
     w.key("name", quoted(probe.name));

@@ -59,6 +59,13 @@ class RunOutput {
       for (const auto& g : c.gauges) pc.push_back("eta_" + g.name);
       probes_ = std::make_unique<CsvSeries>(dir_ / "probes.csv", pc, resuming, s.time);
     }
+    if (!s.bodies.empty()) {
+      std::vector<std::string> bc = {"time"};
+      for (const auto& b : s.bodies)
+        for (const char* q : {"x", "y", "theta", "u", "v", "omega", "Fx", "Fy", "Fpx", "Fpy", "Fvx", "Fvy", "torque"})
+          bc.push_back(b.name + "_" + q);
+      bodies_ = std::make_unique<CsvSeries>(dir_ / "bodies.csv", bc, resuming, s.time);
+    }
     if (resuming) {
       frame_ = static_cast<int>(resume->frame);
       if (c.output.vtk) {
@@ -93,7 +100,18 @@ class RunOutput {
     diagnostics_->row(row);
   }
 
+  /// probes.csv and bodies.csv, at the probe rate.
   void write_probes(const State<D>& s) {
+    if (bodies_) {
+      std::vector<double> row = {s.time};
+      for (const auto& b : s.bodies) {
+        const Vec<D> F = b.force();
+        for (double v : {b.x[0], b.x[1], b.theta, b.v[0], b.v[1], b.omega, F[0], F[1], b.force_pressure[0],
+                         b.force_pressure[1], b.force_viscous[0], b.force_viscous[1], b.torque})
+          row.push_back(v);
+      }
+      bodies_->row(row);
+    }
     if (!probes_) return;
     std::vector<double> row = {s.time};
     for (const auto& p : case_.probes) {
@@ -113,7 +131,7 @@ class RunOutput {
   const Case& case_;
   fs::path dir_;
   PvdSeries pvd_;
-  std::unique_ptr<CsvSeries> diagnostics_, probes_;
+  std::unique_ptr<CsvSeries> diagnostics_, probes_, bodies_;
   int frame_ = 0;
   std::optional<double> last_frame_time_;
 };
@@ -294,6 +312,14 @@ template <int D>
 std::string particle_summary(const State<D>& s) {
   std::string walls;
   for (const auto& w : s.walls) walls += fmt::format("\n    wall {:<12} {:>8} ghosts  {}", w.name, w.ghosts, w.no_slip ? "no-slip" : "free-slip");
+  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+    const auto owner = -static_cast<std::int32_t>(b) - 1;
+    const auto n = std::count(s.ghosts.owner.begin(), s.ghosts.owner.end(), owner);
+    std::string motion;
+    for (auto m : s.bodies[b].mode) motion += m == DofMode::free ? 'F' : m == DofMode::prescribed ? 'P' : '-';
+    walls += fmt::format("\n    body {:<12} {:>8} ghosts  mass {:.4g}, inertia {:.4g}, motion {} (x y θ: F free, P prescribed, - fixed)",
+                         s.bodies[b].name, n, s.bodies[b].mass, s.bodies[b].inertia, motion);
+  }
   return fmt::format("  fluid particles {:>9}\n  ghost particles {:>9}{}", s.fluid.size(), s.ghosts.size(), walls);
 }
 

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "deltaplus/bodies/rigid_body.hpp"
 #include "deltaplus/fluid/params.hpp"
 #include "deltaplus/neighbors/cell_grid.hpp"
 #include "deltaplus/particles/particles.hpp"
@@ -26,6 +27,7 @@ struct State {
   GhostParticles<D> ghosts;
   CellGrid<D> fluid_grid, ghost_grid;
   std::vector<WallInfo> walls;
+  std::vector<RigidBody<D>> bodies;  ///< their ghosts have owner = −(index + 1)
 
   double time = 0.0;
   double dt = 0.0;

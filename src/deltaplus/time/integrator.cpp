@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "deltaplus/bodies/coupling.hpp"
 #include "deltaplus/boundary/ghost_update.hpp"
 #include "deltaplus/core/parallel.hpp"
 #include "deltaplus/time/rk4.hpp"
@@ -19,6 +20,11 @@ void Integrator<D>::refresh_grids(State<D>& s, bool force_sort) {
   bool sorted = false;
   if (s.ghost_grid.start.empty()) {
     s.ghost_grid.setup(s.grid_box, radius, skin);
+    apply_permutation(s.ghosts, s.ghost_grid.sort(s.ghosts.pos));
+    sorted = true;
+  }
+  // Moving bodies carry their ghosts: re-sort them when they have moved through the skin.
+  if (!s.bodies.empty() && !sorted && s.ghost_grid.needs_rebuild(s.ghosts.pos)) {
     apply_permutation(s.ghosts, s.ghost_grid.sort(s.ghosts.pos));
     sorted = true;
   }
@@ -64,6 +70,7 @@ std::uint64_t Integrator<D>::pairs_visited(const State<D>& s) const {
 
 template <int D>
 void Integrator<D>::evaluate(State<D>& s) {
+  place_body_ghosts(s);  // the ghosts follow the bodies' stage state
   refresh_grids(s, false);
   {
     ScopedTimer t(timers_, Stage::ghosts);
@@ -74,8 +81,15 @@ void Integrator<D>::evaluate(State<D>& s) {
     ScopedTimer t(timers_, Stage::density_gradient);
     stats_.singular_L = renormalized_density_gradient(s, ws_.grad_rho);
   }
-  ScopedTimer t(timers_, Stage::rates);
-  fluid_rates(s, ws_.grad_rho);
+  {
+    ScopedTimer t(timers_, Stage::rates);
+    fluid_rates(s, ws_.grad_rho);
+  }
+  if (!s.bodies.empty()) {
+    ScopedTimer t(timers_, Stage::bodies);
+    body_forces(s);
+    for (auto& b : s.bodies) b.compute_accelerations(s.params.gravity, s.time);
+  }
 }
 
 template <int D>
@@ -121,6 +135,7 @@ void Integrator<D>::step(State<D>& s) {
   }
   const double dt = s.dt;
   const double t0 = s.time;
+  for (auto& b : s.bodies) b.begin_step();
   for (int stage = 0; stage < 4; ++stage) {
     s.time = t0 + rk4::c[stage] * dt;
     evaluate(s);  // k_stage at the stage state (may re-sort: all arrays move together)
@@ -133,9 +148,12 @@ void Integrator<D>::step(State<D>& s) {
       rk4::stage_update(stage, dt, f.rho0[i], f.drho[i], f.rho_sum[i], f.rho[i]);
       rk4::stage_update(stage, dt, f.pos0[i], k_pos, f.pos_sum[i], f.pos[i]);
     }
+    const double t_next = t0 + (stage < 3 ? rk4::c[stage + 1] : 1.0) * dt;
+    for (auto& b : s.bodies) b.stage_update(stage, dt, t_next);
   }
   s.time = t0 + dt;
   ++s.step;
+  place_body_ghosts(s);  // at the completed step's body state
   {
     ScopedTimer t(timers_, Stage::integrate);
 #pragma omp parallel for schedule(static)

@@ -1,0 +1,85 @@
+#include "deltaplus/bodies/coupling.hpp"
+
+#include <cmath>
+
+namespace dp {
+
+namespace {
+/// ω × r' in 2D.
+inline Vec<2> cross_z(double w, const Vec<2>& r) { return Vec<2>(-w * r.y(), w * r.x()); }
+}  // namespace
+
+template <int D>
+void place_body_ghosts(State<D>& s) {
+  if (s.bodies.empty()) return;
+  auto& g = s.ghosts;
+  std::vector<Mat<D>> R;
+  for (const auto& b : s.bodies) R.push_back(b.rotation());
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    if (g.owner[k] >= 0) continue;
+    const auto& b = s.bodies[static_cast<std::size_t>(-g.owner[k] - 1)];
+    const Vec<D> r = R[static_cast<std::size_t>(-g.owner[k] - 1)] * g.body_pos[k];
+    g.pos[k] = b.x + r;
+    if constexpr (D == 2) {
+      g.wall_vel[k] = b.v + cross_z(b.omega, r);
+      g.wall_acc[k] = b.a + cross_z(b.alpha, r) - b.omega * b.omega * r;
+    } else {
+      g.wall_vel[k] = b.v;
+      g.wall_acc[k] = b.a;
+    }
+  }
+}
+
+template <int D>
+void body_forces(State<D>& s) {
+  if (s.bodies.empty()) return;
+  const auto& f = s.fluid;
+  const auto& g = s.ghosts;
+  const auto& par = s.params;
+  const auto& kernel = par.kernel;
+  const std::size_t ng = g.size();
+  VecField<D> fp(ng, Vec<D>::Zero()), fv(ng, Vec<D>::Zero());
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < ng; ++k) {
+    if (g.owner[k] >= 0) continue;
+    Vec<D> press = Vec<D>::Zero(), visc = Vec<D>::Zero();
+    s.fluid_grid.for_each_neighbor(f.pos, g.pos[k], [&](std::uint32_t i, const Vec<D>& r_ki, double r2) {
+      // The pair as fluid_rates sees it (fluid/rates.cpp): r_ik = −r_ki, ∇_iW_ik = F r_ik.
+      const Vec<D> rik = -r_ki;
+      const Vec<D> gradW = kernel.grad_factor(std::sqrt(r2)) * rik;
+      const double pi = f.p[i];
+      const bool tensile = par.tic && pi < 0.0 && f.surface[i] == static_cast<std::uint8_t>(SurfaceKind::interior);
+      const double Fik = tensile ? g.p[k] - pi : g.p[k] + pi;
+      const double VV = f.vol[i] * g.volume;
+      // m_i a_i = V_i ρ_i a_i: the force on fluid particle i from ghost k.
+      press += -Fik * VV * gradW;
+      if (g.no_slip[k]) visc += par.K_mu * ((g.visc_vel[k] - f.vel[i]).dot(rik) / r2) * VV * gradW;
+    });
+    fp[k] = -press;  // the reaction on the body
+    fv[k] = -visc;
+  }
+  for (auto& b : s.bodies) {
+    b.force_pressure.setZero();
+    b.force_viscous.setZero();
+    b.torque = 0.0;
+  }
+  for (std::size_t k = 0; k < ng; ++k) {  // in ghost order: the same sums for any thread count
+    if (g.owner[k] >= 0) continue;
+    auto& b = s.bodies[static_cast<std::size_t>(-g.owner[k] - 1)];
+    b.force_pressure += fp[k];
+    b.force_viscous += fv[k];
+    if constexpr (D == 2) {
+      const Vec<D> r = g.pos[k] - b.x;
+      const Vec<D> fk = fp[k] + fv[k];
+      b.torque += r.x() * fk.y() - r.y() * fk.x();
+    }
+  }
+}
+
+template void place_body_ghosts<2>(State<2>&);
+template void place_body_ghosts<3>(State<3>&);
+template void body_forces<2>(State<2>&);
+template void body_forces<3>(State<3>&);
+
+}  // namespace dp

@@ -1,0 +1,80 @@
+#pragma once
+// Rigid bodies coupled to the fluid (formulation.md, "Rigid-body coupling"): in 2D the
+// degrees of freedom x, y, θ of the centre of mass and the rotation about it, each fixed,
+// free (driven by the fluid force and gravity) or prescribed by a function of time.
+// Bodies advance inside the fluid's RK4 stages.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "deltaplus/core/vec.hpp"
+
+namespace dp {
+
+enum class DofMode { fixed, free, prescribed };
+
+/// q(t) = q0 + s(t) [v t + A sin(2π f t + φ) − A sin φ], with the smooth start
+/// s(t) = t/t0 − sin(2π t/t0)/(2π) for t < t0 (the fish's a2, formulation.md), 1 after.
+struct PrescribedMotion {
+  double velocity = 0.0;   ///< v
+  double amplitude = 0.0;  ///< A
+  double frequency = 0.0;  ///< f [Hz]
+  double phase = 0.0;      ///< φ [rad]
+  double ramp_time = 0.0;  ///< t0 (0: no ramp)
+
+  /// q − q0, dq/dt and d²q/dt² at time t.
+  [[nodiscard]] std::array<double, 3> evaluate(double t) const;
+};
+
+/// The 2D state of a rigid body (x, y, θ and their rates); in 3D only the translations move
+/// (the builder refuses rotating 3D bodies).
+template <int D>
+struct RigidBody {
+  static constexpr int dofs = D == 2 ? 3 : 6;
+
+  std::string name;
+  double mass = 0.0;
+  double inertia = 0.0;          ///< polar moment about the centre of mass (2D)
+  std::array<DofMode, dofs> mode{};
+  std::array<PrescribedMotion, dofs> prescribed{};
+  std::array<double, dofs> q0{};  ///< the configuration at t = 0
+
+  Vec<D> x = Vec<D>::Zero();     ///< centre of mass
+  Vec<D> v = Vec<D>::Zero();
+  Vec<D> a = Vec<D>::Zero();     ///< the last evaluated acceleration
+  double theta = 0.0, omega = 0.0, alpha = 0.0;
+
+  // The fluid's action, from the last evaluation (Bouscasse et al. 2013).
+  Vec<D> force_pressure = Vec<D>::Zero();
+  Vec<D> force_viscous = Vec<D>::Zero();
+  double torque = 0.0;           ///< about the centre of mass (2D: the z component)
+
+  // RK4 scratch: start-of-step state and the running sums of stage rates.
+  Vec<D> x0 = Vec<D>::Zero(), v0 = Vec<D>::Zero(), x_sum = Vec<D>::Zero(), v_sum = Vec<D>::Zero();
+  double theta0 = 0.0, omega0 = 0.0, theta_sum = 0.0, omega_sum = 0.0;
+
+  [[nodiscard]] Vec<D> force() const { return force_pressure + force_viscous; }
+  [[nodiscard]] bool moves() const {
+    for (auto m : mode)
+      if (m != DofMode::fixed) return true;
+    return false;
+  }
+
+  /// Rotation of the body frame: R(θ) (2D; the identity in 3D).
+  [[nodiscard]] Mat<D> rotation() const;
+
+  /// Accelerations from the fluid force, gravity and the modes; prescribed DoFs take their
+  /// analytic value at time t.
+  void compute_accelerations(const Vec<D>& gravity, double t);
+
+  /// Set the prescribed DoFs' configuration and rates at time t (exactly, not integrated).
+  void apply_prescribed(double t);
+
+  /// RK4: remember the start of the step.
+  void begin_step();
+  /// RK4 stage update (time/rk4.hpp) of the free DoFs; prescribed ones are set analytically
+  /// at the next stage time t_next, fixed ones stay.
+  void stage_update(int stage, double dt, double t_next);
+};
+
+}  // namespace dp

@@ -1,0 +1,226 @@
+// Rigid bodies: their dynamics alone (free flight, prescribed motion) against the analytic
+// trajectories, and coupled to the fluid (Archimedes, momentum bookkeeping).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include "case_runner.hpp"
+#include "deltaplus/case/case_reader.hpp"
+
+using namespace dp;
+
+namespace {
+
+constexpr double g = 9.81;
+
+/// A tank of still water with one circular body in it; `body` holds the extra TOML keys.
+std::string tank_with_body(double dx, double c0, const std::string& body, double depth = 0.5, double end = 1.0) {
+  return fmt::format(R"(
+[case]
+name = "body_test"
+[domain]
+min = [0.0, 0.0]
+max = [0.6, {top}]
+[resolution]
+dx = {dx}
+[physics]
+c0 = {c0}
+alpha = 0.02
+gravity = [0.0, -9.81]
+[time]
+end = {end}
+[shifting]
+mode = "deltaplus"
+[[fluid]]
+shape = "box"
+min = [0.0, 0.0]
+max = [0.6, {depth}]
+hydrostatic = true
+[[walls]]
+shape = "tank"
+min = [0.0, 0.0]
+max = [0.6, {top}]
+[[bodies]]
+name = "cylinder"
+shape = "circle"
+{body}
+)",
+                     fmt::arg("dx", dx), fmt::arg("c0", c0), fmt::arg("body", body), fmt::arg("depth", depth),
+                     fmt::arg("top", 2 * depth), fmt::arg("end", end));
+}
+
+}  // namespace
+
+TEST(Bodies, FreeFlightIsExactBallistics) {
+  // A free body far from the fluid: x = x0 + u t, y = y0 + v t − g t²/2, θ = θ0 + ω t;
+  // RK4 is exact for these quadratics, so the match is to round-off.
+  Case c = read_case_text(tank_with_body(0.05, 20.0,
+                                         "center = [0.3, 0.85]\nradius = 0.04\ndensity = 500\n"
+                                         "motion = [\"free\", \"free\", \"free\"]\nvelocity = [0.1, 0.5, 3.0]",
+                                         0.2, 0.2),
+                          "free.toml");
+  Simulation<2> sim(c);
+  const auto b0 = sim.state().bodies.at(0);
+  sim.run_until(0.2);
+  const auto& b = sim.state().bodies.at(0);
+  const double t = sim.state().time;
+  EXPECT_NEAR(b.x.x(), b0.x.x() + 0.1 * t, 1e-12);
+  EXPECT_NEAR(b.x.y(), b0.x.y() + 0.5 * t - 0.5 * g * t * t, 1e-12);
+  EXPECT_NEAR(b.v.y(), 0.5 - g * t, 1e-12);
+  EXPECT_NEAR(b.theta, 3.0 * t, 1e-12);
+  EXPECT_EQ(b.force().norm(), 0.0) << "no fluid within reach";
+}
+
+TEST(Bodies, PrescribedMotionFollowsItsFunction) {
+  // Harmonic heave with a smooth start: positions, velocities and accelerations are the
+  // analytic ones at every step, and the ghosts move rigidly with the body.
+  Case c = read_case_text(tank_with_body(0.05, 20.0,
+                                         "center = [0.3, 0.25]\nradius = 0.08\n"
+                                         "motion = [\"fixed\", \"prescribed\", \"prescribed\"]\n"
+                                         "amplitude = [0.0, 0.02, 0.1]\nfrequency = 2.0\nramp_time = 0.25",
+                                         0.5, 0.4),
+                          "prescribed.toml");
+  Simulation<2> sim(c);
+  PrescribedMotion heave{0.0, 0.02, 2.0, 0.0, 0.25}, pitch{0.0, 0.1, 2.0, 0.0, 0.25};
+  const Vec<2> x0 = sim.state().bodies[0].x;
+  while (sim.state().time < 0.4 - 1e-12) {
+    ASSERT_EQ(sim.advance(0.4), "");
+    const auto& b = sim.state().bodies[0];
+    const double t = sim.state().time;
+    const auto q = heave.evaluate(t), r = pitch.evaluate(t);
+    EXPECT_NEAR(b.x.y(), x0.y() + q[0], 1e-14);
+    EXPECT_NEAR(b.v.y(), q[1], 1e-12);
+    EXPECT_NEAR(b.theta, r[0], 1e-14);
+    EXPECT_NEAR(b.omega, r[1], 1e-12);
+    EXPECT_EQ(b.x.x(), x0.x());
+  }
+  // Ghost positions are the body frame carried rigidly.
+  const auto& s = sim.state();
+  const auto& b = s.bodies[0];
+  for (std::size_t k = 0; k < s.ghosts.size(); ++k) {
+    if (s.ghosts.owner[k] >= 0) continue;
+    EXPECT_NEAR((s.ghosts.pos[k] - b.x).norm(), s.ghosts.body_pos[k].norm(), 1e-12);
+    EXPECT_NEAR((s.ghosts.pos[k] - (b.x + b.rotation() * s.ghosts.body_pos[k])).norm(), 0.0, 1e-12);
+  }
+  // The smooth start itself: s(0) = 0, continuous velocity, q from the ramp.
+  const auto q0 = heave.evaluate(0.0);
+  EXPECT_EQ(q0[0], 0.0);
+  EXPECT_EQ(q0[1], 0.0);
+}
+
+TEST(Bodies, ArchimedesOnAFixedCylinder) {
+  // A cylinder held fixed in a resting tank feels ρ0 g V upward and no torque, once the
+  // initial transient has settled. V is the volume the lattice gives the body (the sites
+  // inside the circle × Δx²): that is the water the body displaces in the discrete model
+  // (here 3.4 % more than πR², a property of the Cartesian ghost lattice, see validation.md).
+  const double R = 0.1, dx = 0.025;
+  Case c = read_case_text(tank_with_body(dx, 22.0, fmt::format("center = [0.3, 0.25]\nradius = {}", R), 0.5, 1.0),
+                          "archimedes.toml");
+  Simulation<2> sim(c);
+  long sites = 0;
+  for (double x = 0.5 * dx; x < 0.6; x += dx)
+    for (double y = 0.5 * dx; y < 0.5; y += dx) sites += std::hypot(x - 0.3, y - 0.25) <= R;
+  const double buoyancy = 1000.0 * g * sites * dx * dx;
+  EXPECT_NEAR(sim.state().bodies[0].force().y() / buoyancy, 1.0, 0.005) << "at t = 0";
+  sim.run_until(0.6);
+  Vec<2> F = Vec<2>::Zero();
+  double T = 0.0;
+  int n = 0;
+  while (sim.state().time < 1.0 - 1e-12) {
+    ASSERT_EQ(sim.advance(1.0), "");
+    F += sim.state().bodies[0].force();
+    T += sim.state().bodies[0].torque;
+    ++n;
+  }
+  F /= n;
+  T /= n;
+  std::cout << "  mean force (" << F.x() << ", " << F.y() << ") N/m, ρ0 g V = " << buoyancy << " (πR²: "
+            << 1000.0 * g * std::numbers::pi * R * R << "), torque " << T << "\n";
+  EXPECT_NEAR(F.y() / buoyancy, 1.0, 0.01);
+  EXPECT_LT(std::abs(F.x()) / buoyancy, 0.01);
+  EXPECT_LT(std::abs(T) / (buoyancy * R), 0.01);
+}
+
+TEST(Bodies, MomentumOfFluidAndFreeBodyIsConserved) {
+  // Periodic box, no gravity, no walls, TIC off: every force is internal, so the fluid's and
+  // the body's momentum change by equal and opposite amounts each step (to round-off).
+  Case c = read_case_text(R"(
+[domain]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+periodic = [true, true]
+[resolution]
+dx = 0.04
+[physics]
+c0 = 10
+alpha = 0.05
+tic = false
+[time]
+end = 0.2
+[[fluid]]
+shape = "box"
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+[[bodies]]
+shape = "circle"
+center = [0.5, 0.5]
+radius = 0.15
+density = 800
+motion = ["free", "free", "free"]
+velocity = [0.3, 0.2, 1.0]
+)",
+                          "momentum.toml");
+  Simulation<2> sim(c);
+  auto total = [&] {
+    const auto& s = sim.state();
+    return Vec<2>(compute_diagnostics(s).momentum + s.bodies[0].mass * s.bodies[0].v);
+  };
+  const Vec<2> P0 = total();
+  const double scale = sim.state().bodies[0].mass * 0.36;
+  double worst = 0.0;
+  for (int step = 0; step < 40; ++step) {
+    const Vec<2> before = total();
+    ASSERT_EQ(sim.advance(1.0), "");
+    worst = std::max(worst, (total() - before).norm() / scale);
+  }
+  std::cout << "  largest momentum change per step / |P_body(0)|: " << worst << "; body velocity now "
+            << sim.state().bodies[0].v.transpose() << " (started 0.3 0.2)\n";
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT((total() - P0).norm() / scale, 1e-11);
+  // An impulsively started cylinder shares its momentum with its added mass ρ0 π R²:
+  // |V| drops to M / (M + ρ0 π R²) of its start (potential flow), here 0.44.
+  const double M = sim.state().bodies[0].mass, added = 1000.0 * std::numbers::pi * 0.15 * 0.15;
+  EXPECT_NEAR(sim.state().bodies[0].v.norm() / std::hypot(0.3, 0.2), M / (M + added), 0.1);
+}
+
+TEST(Bodies, HalfDensityCylinderFloatsAtArchimedesDraft) {
+  // Released 0.2 m under water, a cylinder of density ρ0/2 rises and settles with its
+  // centre on the free surface (half immersed): the free surface cuts the body.
+  Simulation<2> sim(dp::testing::shipped_case(
+      "floating_cylinder", {"resolution.dx=0.025", "domain.max=[0.6, 1.0]", "fluid.0.max=[0.6, 0.5]",
+                            "walls.0.max=[0.6, 1.0]", "bodies.0.center=[0.3, 0.3]", "time.end=3.0"}));
+  const std::size_t fluid0 = sim.state().fluid.size();
+  double y_max = 0.0, y_sum = 0.0;
+  int n = 0;
+  while (sim.state().time < 3.0 - 1e-12) {
+    ASSERT_EQ(sim.advance(3.0), "");
+    const double y = sim.state().bodies[0].x.y();
+    y_max = std::max(y_max, y);
+    if (sim.state().time > 2.0) {
+      y_sum += y;
+      ++n;
+    }
+  }
+  const double y_mean = y_sum / n;
+  std::cout << "  centre: highest " << y_max << " m, mean over t in [2, 3] s " << y_mean << " m (surface at 0.5)\n";
+  EXPECT_GT(y_max, 0.45) << "the body must rise to the surface";
+  EXPECT_NEAR(y_mean, 0.5, 0.025) << "it floats half immersed (within one spacing)";
+  // No fluid particle inside the body.
+  const auto& s = sim.state();
+  const Vec<2> c = s.bodies[0].x;
+  for (std::size_t i = 0; i < s.fluid.size(); ++i) EXPECT_GT((s.fluid.pos[i] - c).norm(), 0.1 - 0.5 * 0.025);
+  EXPECT_EQ(s.fluid.size(), fluid0);
+}
