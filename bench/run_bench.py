@@ -150,7 +150,7 @@ def main():
     if runs:
         report_reference(runs)
     sweep_section(args, dp, work, out, sections)
-    micro_section(args, out, sections, peak)
+    micro_section(args, out, sections, peak, cores)
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(out, fh, indent=1, default=str)
@@ -196,7 +196,7 @@ def sweep_section(args, dp, work, out, sections):
     out["scaling_sweep"] = sweep
 
 
-def micro_section(args, out, sections, peak):
+def micro_section(args, out, sections, peak, cores):
     if "micro" in sections:
         exe = os.path.join(args.bench_dir, "bench_kernels")
         if os.path.exists(exe):
@@ -212,8 +212,9 @@ def micro_section(args, out, sections, peak):
                                    ("density gradient (L, ∇ρ)", "BM_DensityGradient")):
                     if name == bench:
                         fl = ips * FLOPS_PER_PAIR[key]
+                        used = peak * min(args.sweep_threads, cores) / cores  # peak of the cores in use
                         print(f"  {'':28} ~{FLOPS_PER_PAIR[key]} flop/pair → {fl / 1e9:.2f} GFLOP/s = "
-                              f"{100 * fl / peak:.2f} % of the estimated peak")
+                              f"{100 * fl / used:.2f} % of the estimated peak of {min(args.sweep_threads, cores)} core(s)")
             out["micro"] = data["benchmarks"]
         else:
             print(f"\n(no micro-benchmarks: {exe} not built)")
