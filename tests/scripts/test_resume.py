@@ -89,7 +89,7 @@ def checkpoint_problem(path):
 def output_files(d):
     names = sorted(os.listdir(d))
     return [n for n in names if n.endswith(".vtp") or n in ("particles.pvd", "diagnostics.csv", "probes.csv",
-                                                             "checkpoint.bin")]
+                                                             "bodies.csv", "checkpoint.bin")]
 
 
 def same_outputs(a, b, label):
@@ -107,7 +107,9 @@ def csv_rows(path):
 
 
 def no_duplicate_rows(d, label):
-    for name in ("diagnostics.csv", "probes.csv"):
+    for name in ("diagnostics.csv", "probes.csv", "bodies.csv"):
+        if not os.path.exists(os.path.join(d, name)):
+            continue
         _, rows = csv_rows(os.path.join(d, name))
         times = [float(r.split(",")[0]) for r in rows]
         check(times == sorted(set(times)), f"{label}: {name} times not strictly increasing (duplicates or disorder)")
@@ -176,6 +178,26 @@ def test_resume_equals_straight(dp, tmp):
         log = f.read()
     check("resumed from" in log and log.count("deltaplus ") >= 2, "run.log does not hold both parts of the run")
     return a, b
+
+
+def test_resume_with_free_body(dp, tmp):
+    """The floating cylinder (walls, shifting, a free body cutting the free surface)."""
+    extra = ["resolution.dx=0.025", "domain.max=[0.6, 1.0]", "fluid.0.max=[0.6, 0.5]", "walls.0.max=[0.6, 1.0]",
+             "bodies.0.center=[0.3, 0.3]", "time.end=0.1", "time.output_interval=0.02", "time.probe_interval=0",
+             'output.snapshots="none"', "checkpoint.every_minutes=0"]
+    args = []
+    for x in extra:
+        args += ["--set", x]
+    a, b = os.path.join(tmp, "body_straight"), os.path.join(tmp, "body_stopped")
+    code, _, err = run(dp, ["run", "floating_cylinder", "--out", a, "--quiet"] + args)
+    check(code == 0, f"floating cylinder, straight: exit {code}\n{err}")
+    code, _, err = run(dp, ["run", "floating_cylinder", "--out", b, "--quiet", "--stop-at-step", "20"] + args)
+    check(code == 4, f"floating cylinder, --stop-at-step 20: exit {code}, expected 4\n{err}")
+    code, _, err = run(dp, ["run", "--resume", b, "--quiet"])
+    check(code == 0, f"floating cylinder, --resume: exit {code}\n{err}")
+    check(os.path.exists(os.path.join(a, "bodies.csv")), "the floating cylinder writes bodies.csv")
+    same_outputs(a, b, "floating cylinder: stop at 20 + resume")
+    no_duplicate_rows(b, "floating cylinder: stop at 20 + resume")
 
 
 def test_sigint(dp, tmp):
@@ -301,6 +323,7 @@ def main():
 
     with tempfile.TemporaryDirectory(prefix="dp_resume_") as tmp:
         straight, stopped = test_resume_equals_straight(dp, tmp)
+        test_resume_with_free_body(dp, tmp)
         test_sigint(dp, tmp)
         test_sigkill(dp, tmp, dpio)
         test_changed_case(dp, tmp, straight, stopped)

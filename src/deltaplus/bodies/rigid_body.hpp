@@ -53,6 +53,15 @@ struct RigidBody {
   Vec<D> x0 = Vec<D>::Zero(), v0 = Vec<D>::Zero(), x_sum = Vec<D>::Zero(), v_sum = Vec<D>::Zero();
   double theta0 = 0.0, omega0 = 0.0, theta_sum = 0.0, omega_sum = 0.0;
 
+  /// Every number of the body's evolving state (what a checkpoint must keep), in a fixed order.
+  template <class F>
+  void for_each_state(F&& f) {
+    for (int k = 0; k < D; ++k) {
+      f(x[k]); f(v[k]); f(a[k]); f(force_pressure[k]); f(force_viscous[k]);
+    }
+    f(theta); f(omega); f(alpha); f(torque);
+  }
+
   [[nodiscard]] Vec<D> force() const { return force_pressure + force_viscous; }
   [[nodiscard]] bool moves() const {
     for (auto m : mode)

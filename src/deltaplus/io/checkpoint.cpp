@@ -244,6 +244,12 @@ std::string encode_checkpoint(const State<D>& s, const StepStats& stats, const R
     b.array(s.fluid_grid.built_pos);
     payload.section("GRID", b);
   }
+  {
+    Bytes b;
+    b.put(static_cast<std::uint64_t>(s.bodies.size()));
+    for (auto& body : const_cast<State<D>&>(s).bodies) body.for_each_state([&](double& v) { b.put(v); });
+    payload.section("BODY", b);
+  }
   Bytes file;
   file.raw(magic, sizeof magic);
   file.put(checkpoint_format_version);
@@ -309,6 +315,16 @@ void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, R
   }
   if (!consistent || s.fluid_grid.built_pos.size() != s.fluid.size())
     throw CheckpointError(fmt::format("{}: arrays of different lengths", f.source()));
+  if (f.has("BODY")) {
+    Reader r(f.section("BODY"), f.source() + " BODY");
+    const auto n = r.get<std::uint64_t>();
+    if (n != s.bodies.size())
+      throw CheckpointError(fmt::format("{}: {} bodies, the case has {}", f.source(), n, s.bodies.size()));
+    for (auto& body : s.bodies) body.for_each_state([&](double& v) { v = r.get<double>(); });
+    r.done();
+  } else if (!s.bodies.empty()) {
+    throw CheckpointError(fmt::format("{}: no BODY section, the case has {} bodies", f.source(), s.bodies.size()));
+  }
 }
 
 void write_checkpoint_file(const std::filesystem::path& dir, const std::string& bytes) {
