@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "deltaplus/fluid/ghost_pair.hpp"
+
 namespace dp {
 
 namespace {
@@ -45,16 +47,15 @@ void body_forces(State<D>& s) {
     if (g.owner[k] >= 0) continue;
     Vec<D> press = Vec<D>::Zero(), visc = Vec<D>::Zero();
     s.fluid_grid.for_each_neighbor(f.pos, g.pos[k], [&](std::uint32_t i, const Vec<D>& r_ki, double r2) {
-      // The pair as fluid_rates sees it (fluid/rates.cpp): r_ik = −r_ki, ∇_iW_ik = F r_ik.
+      // The pair as fluid_rates sees it: r_ik = −r_ki, ∇_iW_ik V_k = F V_k r_ik; the force on
+      // fluid particle i is m_i a_i = V_i ρ_i a_i = −V_i (Σ press) + K μ V_i (Σ visc).
       const Vec<D> rik = -r_ki;
-      const Vec<D> gradW = kernel.grad_factor(std::sqrt(r2)) * rik;
-      const double pi = f.p[i];
-      const bool tensile = par.tic && pi < 0.0 && f.surface[i] == static_cast<std::uint8_t>(SurfaceKind::interior);
-      const double Fik = tensile ? g.p[k] - pi : g.p[k] + pi;
-      const double VV = f.vol[i] * g.volume;
-      // m_i a_i = V_i ρ_i a_i: the force on fluid particle i from ghost k.
-      press += -Fik * VV * gradW;
-      if (g.no_slip[k]) visc += par.K_mu * ((g.visc_vel[k] - f.vel[i]).dot(rik) / r2) * VV * gradW;
+      const Vec<D> gradW_V = (kernel.grad_factor(std::sqrt(r2)) * g.volume) * rik;
+      Vec<D> pp = Vec<D>::Zero(), pv = Vec<D>::Zero();
+      add_ghost_pair<D>(f.p[i], in_tension(par, f.p[i], f.surface[i]), f.vel[i], g.p[k], g.visc_vel[k], g.no_slip[k],
+                        gradW_V, rik, r2, pp, pv);
+      press += -f.vol[i] * pp;
+      visc += (par.K_mu * f.vol[i]) * pv;
     });
     fp[k] = -press;  // the reaction on the body
     fv[k] = -visc;

@@ -1,5 +1,7 @@
 #include "deltaplus/fluid/rates.hpp"
 
+#include "deltaplus/fluid/ghost_pair.hpp"
+
 #include <cmath>
 
 namespace dp {
@@ -61,8 +63,7 @@ void fluid_rates(State<D>& s, const VecField<D>& grad_rho) {
   for (std::size_t i = 0; i < n; ++i) {
     const Vec<D> xi = f.pos[i], ui = f.vel[i];
     const double rhoi = f.rho[i], pi = f.p[i];
-    // TIC (Sun et al. 2018): p_j − p_i for particles in tension away from the free surface.
-    const bool tensile = par.tic && pi < 0.0 && f.surface[i] == static_cast<std::uint8_t>(SurfaceKind::interior);
+    const bool tensile = in_tension(par, pi, f.surface[i]);
     const Vec<D> gri = use_diffusion ? grad_rho[i] : Vec<D>::Zero();
     double div = 0.0;     // Σ (u_j − u_i)·∇_iW_ij V_j
     double diff = 0.0;    // Σ ψ_ij F V_j
@@ -89,12 +90,9 @@ void fluid_rates(State<D>& s, const VecField<D>& grad_rho) {
     s.ghost_grid.for_each_neighbor_of_fluid(i, g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
       const double F = kernel.grad_factor(std::sqrt(r2));
       const double Vk = g.volume;
-      const Vec<D> gradW = F * rik;
-      div += (g.wall_vel[k] - ui).dot(gradW) * Vk;
-      // The same TIC switch as for fluid pairs: p_i + p_g on fluid–ghost pairs of a particle in
-      // tension would pull it through the wall (a dam break at a/Δx = 20 leaks; docs/theory.md).
-      press += (tensile ? g.p[k] - pi : g.p[k] + pi) * Vk * gradW;
-      if (g.no_slip[k]) visc += ((g.visc_vel[k] - ui).dot(rik) / r2) * Vk * gradW;
+      const Vec<D> gradW_V = (F * Vk) * rik;
+      div += (g.wall_vel[k] - ui).dot(gradW_V);
+      add_ghost_pair<D>(pi, tensile, ui, g.p[k], g.visc_vel[k], g.no_slip[k], gradW_V, rik, r2, press, visc);
     });
 
     f.drho[i] = -rhoi * div + diffusion * diff;
