@@ -130,15 +130,15 @@ TEST_F(Checkpoint, CorruptionTruncationAndVersionAreRefused) {
 TEST_F(Checkpoint, UnknownSectionsAreSkipped) {
   Simulation<2> sim(small_case());
   std::string bytes = encoded(sim);
-  const std::string body = "a future free-body block";
-  bytes += "BODY";
-  const std::uint64_t len = body.size();
+  const std::string extra = "a block of a future format";
+  bytes += "XTRA";
+  const std::uint64_t len = extra.size();
   bytes.append(reinterpret_cast<const char*>(&len), 8);
-  bytes += body;
+  bytes += extra;
   reseal(bytes);
   const CheckpointFile f = CheckpointFile::parse(bytes, "ck.bin");
-  EXPECT_TRUE(f.has("BODY"));
-  EXPECT_EQ(f.section("BODY"), body);
+  EXPECT_TRUE(f.has("XTRA"));
+  EXPECT_EQ(f.section("XTRA"), extra);
   Simulation<2> b(small_case());
   StepStats stats;
   RunCursor cursor;
