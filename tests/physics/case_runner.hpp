@@ -35,4 +35,14 @@ inline std::vector<std::pair<double, double>> reference_table(const std::string&
   return rows;
 }
 
+/// Linear interpolation in a table of increasing abscissae (clamped at the ends).
+inline double interpolate(const std::vector<std::pair<double, double>>& t, double x) {
+  for (std::size_t k = 1; k < t.size(); ++k)
+    if (x <= t[k].first) {
+      const double w = (x - t[k - 1].first) / (t[k].first - t[k - 1].first);
+      return t[k - 1].second + w * (t[k].second - t[k - 1].second);
+    }
+  return t.back().second;
+}
+
 }  // namespace dp::testing

@@ -11,6 +11,7 @@
 #include "case_runner.hpp"
 
 using namespace dp;
+using dp::testing::interpolate;
 using dp::testing::reference_table;
 using dp::testing::shipped_case;
 
@@ -46,15 +47,6 @@ double surge_front(const State<2>& s) {
     if (n >= 4) front = f.pos[i].x();
   }
   return front;
-}
-
-double interpolate(const std::vector<std::pair<double, double>>& t, double x) {
-  for (std::size_t k = 1; k < t.size(); ++k)
-    if (x <= t[k].first) {
-      const double w = (x - t[k - 1].first) / (t[k].first - t[k - 1].first);
-      return t[k - 1].second + w * (t[k].second - t[k - 1].second);
-    }
-  return t.back().second;
 }
 
 }  // namespace

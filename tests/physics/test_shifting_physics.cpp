@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "case_runner.hpp"
 #include "deltaplus/case/case_reader.hpp"
 #include "deltaplus/sim/diagnostics.hpp"
 #include "deltaplus/sim/run.hpp"
@@ -278,32 +279,7 @@ TEST(ShiftingPhysics, EllipticalDropFollowsTheOde) {
 namespace {
 
 std::vector<std::pair<double, double>> martin_moyce() {
-  // [mm_data_1] of validation/data/dambreak_front_martin_moyce_1952.txt (T, Z).
-  std::ifstream in(std::string(DELTAPLUS_SOURCE_DIR) + "/validation/data/dambreak_front_martin_moyce_1952.txt");
-  std::vector<std::pair<double, double>> d;
-  std::string line;
-  bool in_block = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("# [mm_data_1]", 0) == 0) { in_block = true; continue; }
-    if (!in_block) continue;
-    if (line.empty() || line[0] == '#') {
-      if (!d.empty()) break;
-      continue;
-    }
-    std::istringstream ss(line);
-    double T, Z;
-    if (ss >> T >> Z) d.emplace_back(T, Z);
-  }
-  return d;
-}
-
-double interp(const std::vector<std::pair<double, double>>& d, double x) {
-  for (std::size_t k = 1; k < d.size(); ++k)
-    if (x <= d[k].first) {
-      const double w = (x - d[k - 1].first) / (d[k].first - d[k - 1].first);
-      return d[k - 1].second + w * (d[k].second - d[k - 1].second);
-    }
-  return d.back().second;
+  return dp::testing::reference_table("dambreak_front_martin_moyce_1952.txt", "mm_data_1");
 }
 
 /// RMS over interior particles of p_i minus the Shepard mean of p over its neighbours,
@@ -357,7 +333,7 @@ DamRun run_dam(bool shifting) {
     double xf = 0.0;
     for (const auto& x : sim.state().fluid.pos) xf = std::max(xf, x.x());
     const double Z = (xf + 0.5 * c.resolution.dx) / a;
-    s2 += (Z - interp(ref, T)) * (Z - interp(ref, T));
+    s2 += (Z - dp::testing::interpolate(ref, T)) * (Z - dp::testing::interpolate(ref, T));
     ++n;
   }
   r.front_rms = std::sqrt(s2 / n);
