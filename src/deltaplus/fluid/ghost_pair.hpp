@@ -10,19 +10,20 @@
 namespace dp {
 
 /// TIC (Sun et al. 2018): a particle in tension (p_i < 0) away from the free surface uses
-/// p_j − p_i instead of p_j + p_i — on its fluid and its ghost pairs (docs/theory.md).
+/// p_j − p_i instead of p_j + p_i on its fluid pairs — unless a wall or body ghost is within
+/// its support: there every pair keeps p_i + p_j, so that uniform tension next to a solid
+/// exerts no net force (docs/theory.md). Fluid–ghost pairs therefore always take p_i + p_g.
 template <int D>
 inline bool in_tension(const FluidParams<D>& par, double p_i, std::uint8_t surface_i) {
   return par.tic && p_i < 0.0 && surface_i == static_cast<std::uint8_t>(SurfaceKind::interior);
 }
 
-/// Adds ghost k's share to fluid particle i's sums Σ F_ik ∇_iW_ik V_k (pressure) and, for a
-/// no-slip ghost, Σ π_ik ∇_iW_ik V_k (viscous), π_ik = (u_k − u_i)·r_ik / r², u_k = 2u_w − ũ.
+/// Adds ghost k's share to fluid particle i's sums Σ (p_i + p_k) ∇_iW_ik V_k (pressure) and,
+/// for a no-slip ghost, Σ π_ik ∇_iW_ik V_k (viscous), π_ik = (u_k − u_i)·r_ik / r², u_k = 2u_w − ũ.
 template <int D>
-inline void add_ghost_pair(double p_i, bool tensile, const Vec<D>& u_i, double p_k, const Vec<D>& visc_vel_k,
-                           bool no_slip_k, const Vec<D>& gradW_Vk, const Vec<D>& r_ik, double r2, Vec<D>& press,
-                           Vec<D>& visc) {
-  press += (tensile ? p_k - p_i : p_k + p_i) * gradW_Vk;
+inline void add_ghost_pair(double p_i, const Vec<D>& u_i, double p_k, const Vec<D>& visc_vel_k, bool no_slip_k,
+                           const Vec<D>& gradW_Vk, const Vec<D>& r_ik, double r2, Vec<D>& press, Vec<D>& visc) {
+  press += (p_k + p_i) * gradW_Vk;
   if (no_slip_k) visc += ((visc_vel_k - u_i).dot(r_ik) / r2) * gradW_Vk;
 }
 

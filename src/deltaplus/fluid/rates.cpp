@@ -63,13 +63,24 @@ void fluid_rates(State<D>& s, const VecField<D>& grad_rho) {
   for (std::size_t i = 0; i < n; ++i) {
     const Vec<D> xi = f.pos[i], ui = f.vel[i];
     const double rhoi = f.rho[i], pi = f.p[i];
-    const bool tensile = in_tension(par, pi, f.surface[i]);
     const Vec<D> gri = use_diffusion ? grad_rho[i] : Vec<D>::Zero();
     double div = 0.0;     // Σ (u_j − u_i)·∇_iW_ij V_j
     double diff = 0.0;    // Σ ψ_ij F V_j
     Vec<D> press = Vec<D>::Zero();  // Σ F_ij ∇_iW_ij V_j
     Vec<D> visc = Vec<D>::Zero();   // Σ π_ij ∇_iW_ij V_j
 
+    bool near_solid = false;  // a ghost (wall or body) within the kernel support
+
+    s.ghost_grid.for_each_neighbor_of_fluid(i, g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
+      const double F = kernel.grad_factor(std::sqrt(r2));
+      const double Vk = g.volume;
+      const Vec<D> gradW_V = (F * Vk) * rik;
+      div += (g.wall_vel[k] - ui).dot(gradW_V);
+      add_ghost_pair<D>(pi, ui, g.p[k], g.visc_vel[k], g.no_slip[k], gradW_V, rik, r2, press, visc);
+      near_solid = true;
+    });
+
+    const bool tensile = !near_solid && in_tension(par, pi, f.surface[i]);
     s.fluid_grid.for_each_neighbor_of_fluid(i, f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j == i) return;
       const double F = kernel.grad_factor(std::sqrt(r2));
@@ -85,14 +96,6 @@ void fluid_rates(State<D>& s, const VecField<D>& grad_rho) {
       const double Fij = tensile ? f.p[j] - pi : f.p[j] + pi;
       press += Fij * Vj * gradW;
       visc += (uij.dot(rij) / r2) * Vj * gradW;  // π_ij ∇_iW_ij V_j
-    });
-
-    s.ghost_grid.for_each_neighbor_of_fluid(i, g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
-      const double F = kernel.grad_factor(std::sqrt(r2));
-      const double Vk = g.volume;
-      const Vec<D> gradW_V = (F * Vk) * rik;
-      div += (g.wall_vel[k] - ui).dot(gradW_V);
-      add_ghost_pair<D>(pi, tensile, ui, g.p[k], g.visc_vel[k], g.no_slip[k], gradW_V, rik, r2, press, visc);
     });
 
     f.drho[i] = -rhoi * div + diffusion * diff;
