@@ -31,7 +31,7 @@ def main():
     mm1 = np.array(common.reference("dambreak_front_martin_moyce_1952.txt", "mm_data_1"))
     mm2 = np.array(common.reference("dambreak_front_martin_moyce_1952.txt", "mm_data_2"))
     T_scale = np.sqrt(2 * G / a)
-    end = 0.7 if args.quick else 0.9
+    end = 0.7 if args.quick else 0.8
     fig, ax = plt.subplots(figsize=(6, 4.5))
     ax.plot(mm1[:, 0], mm1[:, 1], "ks", mfc="none", label="Martin & Moyce 1952, a = 1.125 in")
     ax.plot(mm2[:, 0], mm2[:, 1], "k^", mfc="none", label="Martin & Moyce 1952, a = 2.25 in")

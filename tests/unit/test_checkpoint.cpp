@@ -183,7 +183,7 @@ TEST_F(Checkpoint, CaseChangesNameTheKeys) {
   std::vector<std::string> keys;
   for (const auto& ch : changes) keys.push_back(ch.key);
   EXPECT_EQ(keys, (std::vector<std::string>{"physics.c0", "time.end", "walls[0].slip"}));
-  EXPECT_EQ(changes[1].old_value, "1.2");
+  EXPECT_EQ(std::stod(changes[1].old_value), small_case().time.end);
   EXPECT_EQ(changes[1].new_value, "2.0");
   EXPECT_TRUE(case_changes(a, a).empty());
   EXPECT_TRUE(change_is_safe("time.end"));

@@ -87,7 +87,7 @@ template <int D>
 std::string check_sanity(const State<D>& s, double max_density_error) {
   const auto& f = s.fluid;
   const double rho0 = s.params.rho0;
-  const double margin = 0.5 * s.params.dx;
+  const double margin = s.params.h;
   constexpr std::size_t shown = 5;  // the message names the first few and counts the rest
   std::size_t count = 0;
   std::vector<std::string> first;
@@ -103,7 +103,9 @@ std::string check_sanity(const State<D>& s, double max_density_error) {
     if (!(f.pos[i].allFinite() && f.vel[i].allFinite() && std::isfinite(f.rho[i]))) {
       what = fmt::format("{}: position, velocity or density is not finite", where());
     } else {
-      // Half a spacing of tolerance: a particle pressed against a wall may sit on its surface.
+      // Tolerance h (half the ghost layer): a thin film sliding along a free-slip wall at near
+      // zero pressure can drift into the wall's outer ghost layer without the run being lost;
+      // a particle deeper than that has gone through.
       for (int k = 0; k < D && what.empty(); ++k)
         if (!s.domain.periodic[k] && (f.pos[i][k] < s.domain.lo[k] - margin || f.pos[i][k] > s.domain.hi[k] + margin))
           what = fmt::format("{} left the domain [{:.6g}, {:.6g}] on axis {}", where(), s.domain.lo[k], s.domain.hi[k], k);
