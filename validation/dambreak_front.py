@@ -27,7 +27,7 @@ def main():
     args = common.arguments(__doc__).parse_args()
     out = common.results_dir(args, "dambreak_front")
     a = 1.0
-    resolutions = [0.05, 0.025] if args.quick else [0.025, 0.0125, 0.00625]
+    resolutions = [0.05, 0.025] if args.quick else [0.05, 0.025, 0.0125]
     mm1 = np.array(common.reference("dambreak_front_martin_moyce_1952.txt", "mm_data_1"))
     mm2 = np.array(common.reference("dambreak_front_martin_moyce_1952.txt", "mm_data_2"))
     T_scale = np.sqrt(2 * G / a)

@@ -39,7 +39,7 @@ void renormalization_eigenvalues(State<D>& s) {
     s.fluid_grid.for_each_neighbor_of_fluid(i, f.pos, xi, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (j != i) add(rij, r2, f.vol[j]);
     });
-    s.ghost_grid.for_each_neighbor_of_fluid(i, g.pos, xi, [&](std::uint32_t k, const Vec<D>& rik, double r2) {
+    s.ghost_grid.for_each_neighbor_of_fluid(i, g.pos, xi, [&](std::uint32_t, const Vec<D>& rik, double r2) {
       add(rik, r2, g.volume);
     });
     f.lambda[i] = smallest_eigenvalue<D>(M);
