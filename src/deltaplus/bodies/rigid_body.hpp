@@ -81,6 +81,14 @@ struct RigidBody {
 
   /// RK4: remember the start of the step.
   void begin_step();
+  /// Back to the state begin_step() saw (the guard rejected the step that started at t).
+  void restart_step(double t) {
+    x = x0;
+    v = v0;
+    theta = theta0;
+    omega = omega0;
+    apply_prescribed(t);
+  }
   /// RK4 stage update (time/rk4.hpp) of the free DoFs; prescribed ones are set analytically
   /// at the next stage time t_next, fixed ones stay.
   void stage_update(int stage, double dt, double t_next);

@@ -47,6 +47,7 @@ std::string Simulation<D>::advance(double t_stop) {
     f.pos = f.pos0;
     f.vel = f.vel0;
     f.rho = f.rho0;
+    for (auto& b : s.bodies) b.restart_step(t_before);
     s.time = t_before;
     --s.step;
     integrator_.refresh_grids(s, true);
