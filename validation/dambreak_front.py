@@ -52,7 +52,7 @@ def main():
                      f"{np.interp(2.0, T, Z):.3f}", f"{np.interp(3.0, T, Z):.3f}"])
     ax.set_xlabel("T = t sqrt(2g/a)")
     ax.set_ylabel("Z = x_front / a")
-    ax.set_xlim(0, 6)
+    ax.set_xlim(0, 3.6)
     ax.set_ylim(1, 4.2)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
