@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "deltaplus/bodies/undulation.hpp"
 #include "deltaplus/time/rk4.hpp"
 
 namespace dp {
@@ -14,12 +15,7 @@ std::array<double, 3> PrescribedMotion::evaluate(double t) const {
   const double g = velocity * t + amplitude * (std::sin(w * t + phase) - std::sin(phase));
   const double dg = velocity + amplitude * w * std::cos(w * t + phase);
   const double ddg = -amplitude * w * w * std::sin(w * t + phase);
-  if (ramp_time <= 0.0 || t >= ramp_time) return {g, dg, ddg};
-  // s = t/t0 − sin(2πt/t0)/(2π), s' = (1 − cos(2πt/t0))/t0, s'' = 2π sin(2πt/t0)/t0².
-  const double t0 = ramp_time, arg = two_pi * t / t0;
-  const double s = t / t0 - std::sin(arg) / two_pi;
-  const double ds = (1.0 - std::cos(arg)) / t0;
-  const double dds = two_pi * std::sin(arg) / (t0 * t0);
+  const auto [s, ds, dds] = smooth_start(t, ramp_time);
   return {s * g, ds * g + s * dg, dds * g + 2.0 * ds * dg + s * ddg};
 }
 
