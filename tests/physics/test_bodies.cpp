@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "case_runner.hpp"
+#include "deltaplus/bodies/undulation.hpp"
 #include "deltaplus/case/case_reader.hpp"
 
 using namespace dp;
@@ -223,4 +224,70 @@ TEST(Bodies, HalfDensityCylinderFloatsAtArchimedesDraft) {
   const Vec<2> c = s.bodies[0].x;
   for (std::size_t i = 0; i < s.fluid.size(); ++i) EXPECT_GT((s.fluid.pos[i] - c).norm(), 0.1 - 0.5 * 0.025);
   EXPECT_EQ(s.fluid.size(), fluid0);
+}
+
+TEST(Bodies, UndulatingFoilGhostsFollowTheTravellingWave) {
+  // NACA0012 held in still water with the fish's travelling wave: at every time, through and
+  // after the smooth start, each body ghost sits at x_c + R (r_body + h e_y) with velocity
+  // ∂h/∂t e_y and acceleration ∂²h/∂t² e_y (the frame is fixed), and the rigid first 20 % of
+  // the chord does not move at all.
+  Case c = read_case_text(R"(
+[domain]
+min = [0.0, 0.0]
+max = [2.0, 1.0]
+periodic = [true, true]
+[resolution]
+dx = 0.02
+[physics]
+c0 = 10
+nu = 0.001
+[time]
+end = 1.5
+[[fluid]]
+shape = "box"
+min = [0.0, 0.0]
+max = [2.0, 1.0]
+[[bodies]]
+name = "fish"
+shape = "naca"
+naca = "0012"
+chord = 1.0
+leading_edge = [0.5, 0.5]
+h_max = 0.1
+wavelength = 1.0
+period = 1.0
+ramp_time = 0.5
+)",
+                          "fish.toml");
+  Simulation<2> sim(c);
+  const auto& s = sim.state();
+  const auto& b = s.bodies.at(0);
+  ASSERT_TRUE(b.undulates);
+  EXPECT_NEAR(b.leading_edge_x, 0.5 - b.x.x(), 1e-12);
+  const Undulation wave{1.0, 0.1, 1.0, 1.0, 0.5, 0.2};
+  std::size_t head = 0, tail_moved = 0;
+  for (double t : {0.1, 0.3, 0.5, 0.8, 1.2}) {
+    sim.run_until(t);
+    double worst_pos = 0.0, worst_vel = 0.0, worst_acc = 0.0;
+    for (std::size_t k = 0; k < s.ghosts.size(); ++k) {
+      if (s.ghosts.owner[k] >= 0) continue;
+      const Vec<2> rb = s.ghosts.body_pos[k];
+      const double chord_x = rb.x() - b.leading_edge_x;
+      const auto h = wave.displacement(chord_x, s.time);
+      worst_pos = std::max(worst_pos, (s.ghosts.pos[k] - (b.x + rb + Vec<2>(0.0, h[0]))).norm());
+      worst_vel = std::max(worst_vel, (s.ghosts.wall_vel[k] - Vec<2>(0.0, h[1])).norm());
+      worst_acc = std::max(worst_acc, (s.ghosts.wall_acc[k] - Vec<2>(0.0, h[2])).norm());
+      if (chord_x <= 0.2) {
+        ++head;
+        EXPECT_EQ(s.ghosts.pos[k], Vec<2>(b.x + rb)) << "the head moved at t = " << s.time;
+      } else if (chord_x > 0.9 && std::abs(h[0]) > 1e-3) {
+        ++tail_moved;
+      }
+    }
+    EXPECT_LT(worst_pos, 1e-14) << "t = " << t;
+    EXPECT_LT(worst_vel, 1e-14) << "t = " << t;
+    EXPECT_LT(worst_acc, 1e-13) << "t = " << t;
+  }
+  EXPECT_GT(head, 0u);
+  EXPECT_GT(tail_moved, 0u) << "the tail must swing";
 }

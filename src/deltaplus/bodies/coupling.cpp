@@ -20,12 +20,22 @@ void place_body_ghosts(State<D>& s) {
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < g.size(); ++k) {
     if (g.owner[k] >= 0) continue;
-    const auto& b = s.bodies[static_cast<std::size_t>(-g.owner[k] - 1)];
-    const Vec<D> r = R[static_cast<std::size_t>(-g.owner[k] - 1)] * g.body_pos[k];
+    const auto bi = static_cast<std::size_t>(-g.owner[k] - 1);
+    const auto& b = s.bodies[bi];
+    Vec<D> local = g.body_pos[k], local_vel = Vec<D>::Zero(), local_acc = Vec<D>::Zero();
+    if (b.undulates) {  // the travelling wave shifts the body-frame point laterally
+      const auto h = b.undulation.displacement(local[0] - b.leading_edge_x, s.time);
+      local[1] += h[0];
+      local_vel[1] = h[1];
+      local_acc[1] = h[2];
+    }
+    const Vec<D> r = R[bi] * local;
     g.pos[k] = b.x + r;
     if constexpr (D == 2) {
-      g.wall_vel[k] = b.v + cross_z(b.omega, r);
-      g.wall_acc[k] = b.a + cross_z(b.alpha, r) - b.omega * b.omega * r;
+      // Rigid motion of the frame plus the deformation seen from it (with its Coriolis term).
+      const Vec<D> w = R[bi] * local_vel, aw = R[bi] * local_acc;
+      g.wall_vel[k] = b.v + cross_z(b.omega, r) + w;
+      g.wall_acc[k] = b.a + cross_z(b.alpha, r) - b.omega * b.omega * r + 2.0 * cross_z(b.omega, w) + aw;
     } else {
       g.wall_vel[k] = b.v;
       g.wall_acc[k] = b.a;

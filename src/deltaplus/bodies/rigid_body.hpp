@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "deltaplus/bodies/undulation.hpp"
 #include "deltaplus/core/vec.hpp"
 
 namespace dp {
@@ -38,6 +39,13 @@ struct RigidBody {
   std::array<DofMode, dofs> mode{};
   std::array<PrescribedMotion, dofs> prescribed{};
   std::array<double, dofs> q0{};  ///< the configuration at t = 0
+
+  /// A deforming (swimming) body: its ghosts are shifted laterally by the travelling wave in
+  /// the body frame; mass and inertia are those of the undeformed shape (an approximation:
+  /// the lateral shift moves the centroid by O(h_max²/L) and leaves the area unchanged).
+  bool undulates = false;
+  Undulation undulation;
+  double leading_edge_x = 0.0;   ///< body-frame x of the leading edge (chord along +x)
 
   Vec<D> x = Vec<D>::Zero();     ///< centre of mass
   Vec<D> v = Vec<D>::Zero();

@@ -244,6 +244,13 @@ State<D> build_state(const Case& c) {
     }
     body.apply_prescribed(0.0);
     const Mat<D> Rt = body.rotation().transpose();
+    if (spec.shape == "naca" && spec.h_max > 0.0) {
+      body.undulates = true;
+      body.undulation = Undulation{spec.chord, spec.h_max, spec.wavelength, spec.period, spec.ramp_time, 0.2};
+      // The profile was laid with its leading edge at `leading_edge`, chord along +x, then
+      // turned about its centroid: in the body frame the leading edge is where it was laid.
+      body.leading_edge_x = (to_vec<D>(spec.leading_edge) - body.x)[0];
+    }
     const bool no_slip = spec.slip == "no-slip";
     const auto owner = static_cast<std::int32_t>(-static_cast<long>(bi) - 1);
     std::size_t count = 0;

@@ -118,6 +118,9 @@ struct BodySpec {
   double chord = 0.0;             ///< naca: the chord length
   Vector leading_edge;            ///< naca: where the leading edge is (chord along +x before `angle`)
   double angle = 0.0;             ///< initial rotation about the centroid [rad]
+  double h_max = 0.0;             ///< naca: undulation amplitude at the tail (0: a rigid profile)
+  double wavelength = 0.0;        ///< naca: wavelength λ of the travelling wave
+  double period = 0.0;            ///< naca: period T of the travelling wave (ramp_time is its t0)
   double density = 0.0;           ///< 0: the fluid's ρ0; sets mass and inertia from the shape
   double mass = 0.0;              ///< > 0 overrides density × area
   double inertia = 0.0;           ///< > 0 overrides the shape's polar moment about the centroid

@@ -262,7 +262,7 @@ void read_body(Section& s, Reader& r, BodySpec& b) {
   only_for({"radius"}, "circle");
   only_for({"size"}, "box");
   only_for({"vertices"}, "polygon");
-  only_for({"naca", "chord", "leading_edge"}, "naca");
+  only_for({"naca", "chord", "leading_edge", "h_max", "wavelength", "period"}, "naca");
   if (shape_ok && b.shape != "circle" && b.shape != "box") s.reject("center", "applies to circles and boxes (the other shapes' reference point is their centroid)");
   if (b.shape == "circle") {
     if (s.require("center", " (a circle needs center and radius)")) s.vector("center", b.center, r.dim);
@@ -279,6 +279,11 @@ void read_body(Section& s, Reader& r, BodySpec& b) {
       s.problem("naca", "expected a 4-digit designation such as \"0012\"");
     if (s.require("chord", " (a NACA profile needs chord and leading_edge)")) s.number("chord", b.chord, positive);
     if (s.require("leading_edge", " (a NACA profile needs chord and leading_edge)")) s.vector("leading_edge", b.leading_edge, r.dim);
+    // The travelling-wave undulation of the fish (Sun et al. 2018): h_max > 0 switches it on.
+    if (s.number("h_max", b.h_max, non_negative) && b.h_max > 0.0) {
+      if (s.require("wavelength", " (an undulating profile needs h_max, wavelength and period)")) s.number("wavelength", b.wavelength, positive);
+      if (s.require("period", " (an undulating profile needs h_max, wavelength and period)")) s.number("period", b.period, positive);
+    }
   }
   if (r.dim == 3 && shape_ok && b.shape != "box" && b.shape != "circle")
     s.problem("shape", "in 3D a body is a box or a sphere (circle)");

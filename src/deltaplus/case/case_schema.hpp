@@ -33,7 +33,7 @@ inline const std::vector<Table>& tables() {
       {"bodies", true,
        {"name", "shape", "center", "radius", "size", "vertices", "naca", "chord", "leading_edge", "angle",
         "density", "mass", "inertia", "slip", "motion", "velocity", "amplitude", "phase", "frequency",
-        "ramp_time"}},
+        "ramp_time", "h_max", "wavelength", "period"}},
       {"probes", true, {"name", "position"}},
       {"gauges", true, {"name", "position"}},
       {"output", false, {"vtk", "ghosts", "snapshot_field", "snapshots"}},

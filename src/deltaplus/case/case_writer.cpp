@@ -165,6 +165,11 @@ std::string case_to_toml(const Case& c) {
       w.key("naca", quoted(body.naca));
       w.key("chord", number(body.chord));
       w.key("leading_edge", vector(body.leading_edge));
+      w.key("h_max", number(body.h_max));
+      if (body.h_max > 0.0) {
+        w.key("wavelength", number(body.wavelength));
+        w.key("period", number(body.period));
+      }
     }
     w.key("angle", number(body.angle));
     w.key("density", number(body.density));
