@@ -21,10 +21,12 @@ def shepard(points, values, vol, where, h):
 
 
 def main():
-    args = common.arguments(__doc__).parse_args()
+    parser = common.arguments(__doc__)
+    parser.add_argument("--dx", type=float, nargs="+", help="the resolutions to run (default 0.04 0.02 0.01)")
+    args = parser.parse_args()
     out = common.results_dir(args, "cavity")
-    resolutions = [0.04] if args.quick else [0.04, 0.02, 0.01]
-    end = 5.0 if args.quick else 10.0
+    resolutions = args.dx or ([0.04] if args.quick else [0.04, 0.02, 0.01])
+    end = 5.0 if args.quick else 20.0
     gu = np.array(common.reference("ghia1982_re100.txt", "u_vertical"))
     gv = np.array(common.reference("ghia1982_re100.txt", "v_horizontal"))
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 4.2))
