@@ -417,7 +417,7 @@ int run_case_d(const Case& c, const RunOptions& opts) {
       code = exit_unstable;
       break;
     }
-    if (s.time >= cursor.next_probe - 1e-12) {
+    if (s.time >= cursor.next_probe - 1e-12 || s.time >= c.time.end - 1e-12) {  // the end time too
       out.write_probes(s);
       cursor.next_probe = s.time + c.time.probe_interval;
     }
