@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <sstream>
 #include <system_error>
@@ -21,15 +22,53 @@ namespace {
 constexpr char magic[8] = {'D', 'P', 'C', 'H', 'K', 'P', 'T', '\0'};
 constexpr std::size_t header_size = 32;
 
-/// Appends raw little-endian values and sections.
-class Bytes {
+/// FNV-1a 64, fed piece by piece.
+struct Fnv1a {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  void update(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < n; ++k) {
+      h ^= c[k];
+      h *= 0x100000001b3ULL;
+    }
+  }
+};
+
+// Where encoded bytes go. The payload is produced twice, hashed then written, so that a
+// checkpoint never holds a copy of the state in memory (docs/performance.md).
+struct CountSink {
+  std::uint64_t size = 0;
+  void raw(const void*, std::size_t n) { size += n; }
+};
+struct HashSink {
+  std::uint64_t size = 0;
+  Fnv1a hash;
+  void raw(const void* p, std::size_t n) {
+    hash.update(p, n);
+    size += n;
+  }
+};
+struct StreamSink {
+  std::ostream& os;
+  void raw(const void* p, std::size_t n) { os.write(static_cast<const char*>(p), static_cast<std::streamsize>(n)); }
+};
+struct StringSink {
+  std::string& out;
+  void raw(const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); }
+};
+
+/// Raw little-endian values and arrays into a sink.
+template <class Sink>
+class Encoder {
  public:
+  explicit Encoder(Sink& sink) : sink_(sink) {}
+
   template <class T>
   void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    raw(&v, sizeof(T));
+    sink_.raw(&v, sizeof(T));
   }
-  void raw(const void* p, std::size_t n) { out_.append(static_cast<const char*>(p), n); }
+  void raw(const void* p, std::size_t n) { sink_.raw(p, n); }
 
   /// One array: element size, count, elements (Eigen fixed-size vectors are plain doubles).
   template <class Vec>
@@ -40,19 +79,23 @@ class Bytes {
     if (!a.empty()) raw(a.data(), a.size() * sizeof(T));
   }
 
-  void section(std::string_view tag, const Bytes& body) {
-    raw(tag.data(), 4);
-    put(static_cast<std::uint64_t>(body.out_.size()));
-    out_ += body.out_;
-  }
-
-  [[nodiscard]] const std::string& str() const { return out_; }
-
  private:
-  std::string out_;
+  Sink& sink_;
 };
 
-/// Reads what Bytes wrote, every read bounds-checked.
+/// A section: tag (4 bytes), u64 length, the bytes `body` encodes (counted first).
+template <class Sink, class Body>
+void section(Sink& sink, std::string_view tag, Body&& body) {
+  CountSink counter;
+  Encoder<CountSink> count(counter);
+  body(count);
+  Encoder<Sink> out(sink);
+  out.raw(tag.data(), 4);
+  out.put(counter.size);
+  body(out);
+}
+
+/// Reads what an Encoder wrote, every read bounds-checked.
 class Reader {
  public:
   Reader(std::string_view data, std::string what) : data_(data), what_(std::move(what)) {}
@@ -99,8 +142,8 @@ std::size_t array_count(Set& set) {
   return n;
 }
 
-template <class Set>
-void put_arrays(Bytes& b, const Set& set) {
+template <class Enc, class Set>
+void put_arrays(Enc& b, const Set& set) {
   auto& s = const_cast<Set&>(set);  // for_each_array is non-const; nothing is modified here
   b.put(static_cast<std::uint32_t>(array_count(s)));
   s.for_each_array([&](const auto& a) { b.array(a); });
@@ -118,12 +161,9 @@ void get_arrays(Reader& r, Set& set, std::string_view what) {
 }  // namespace
 
 std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
+  Fnv1a f;
+  f.update(bytes.data(), bytes.size());
+  return f.h;
 }
 
 CheckpointFile CheckpointFile::parse(std::string bytes, const std::string& source) {
@@ -188,77 +228,106 @@ std::string CheckpointFile::meta(const std::string& key) const {
   return {};
 }
 
-template <int D>
-std::string encode_checkpoint(const State<D>& s, const StepStats& stats, const RunCursor& cursor, const std::string& case_toml) {
-  Bytes payload;
-  {
-    Bytes b;
+namespace {
+
+template <int D, class Sink>
+void encode_payload(Sink& sink, const State<D>& s, const StepStats& stats, const RunCursor& cursor,
+                    const std::string& case_toml) {
+  section(sink, "META", [&](auto& b) {
     const std::string meta = fmt::format("program_version={}\n", DELTAPLUS_VERSION);
     b.raw(meta.data(), meta.size());
-    payload.section("META", b);
-  }
-  {
-    Bytes b;
-    b.raw(case_toml.data(), case_toml.size());
-    payload.section("CASE", b);
-  }
-  {
-    Bytes b;
+  });
+  section(sink, "CASE", [&](auto& b) { b.raw(case_toml.data(), case_toml.size()); });
+  section(sink, "TIME", [&](auto& b) {
     b.put(s.time);
     b.put(s.dt);
     b.put(static_cast<std::int64_t>(s.step));
     b.put(s.dt_initial);
-    payload.section("TIME", b);
-  }
-  {
-    Bytes b;
+  });
+  section(sink, "RUNC", [&](auto& b) {
     b.put(cursor.next_output);
     b.put(cursor.next_probe);
     b.put(cursor.frame);
-    payload.section("RUNC", b);
-  }
-  {
-    Bytes b;
+  });
+  section(sink, "STAT", [&](auto& b) {
     b.put(static_cast<std::uint64_t>(stats.singular_L));
     b.put(static_cast<std::uint64_t>(stats.surface.surface));
     b.put(static_cast<std::uint64_t>(stats.surface.region));
     b.put(stats.shift.max_shift);
     b.put(stats.shift.mean_shift);
     b.put(static_cast<std::uint64_t>(stats.shift.capped));
-    payload.section("STAT", b);
-  }
-  {
-    Bytes b;
+  });
+  section(sink, "FLUI", [&](auto& b) {
     b.put(s.fluid.spacing);
     put_arrays(b, s.fluid);
-    payload.section("FLUI", b);
-  }
-  {
-    Bytes b;
+  });
+  section(sink, "GHOS", [&](auto& b) {
     b.put(s.ghosts.volume);
     put_arrays(b, s.ghosts);
-    payload.section("GHOS", b);
-  }
-  {
-    Bytes b;
-    b.array(s.fluid_grid.built_pos);
-    payload.section("GRID", b);
-  }
-  {
-    Bytes b;
+  });
+  section(sink, "GRID", [&](auto& b) { b.array(s.fluid_grid.built_pos); });
+  section(sink, "BODY", [&](auto& b) {
     b.put(static_cast<std::uint64_t>(s.bodies.size()));
     for (auto& body : const_cast<State<D>&>(s).bodies) body.for_each_state([&](double& v) { b.put(v); });
-    payload.section("BODY", b);
+  });
+}
+
+/// The header: magic, format version, dimension, payload size and checksum.
+template <int D, class Sink>
+void encode_header(Sink& sink, const HashSink& payload) {
+  Encoder<Sink> e(sink);
+  e.raw(magic, sizeof magic);
+  e.put(checkpoint_format_version);
+  e.put(static_cast<std::uint32_t>(D));
+  e.put(payload.size);
+  e.put(payload.hash.h);
+}
+
+/// DIR/checkpoint.bin written by `writer` through write_file_atomic, the one it replaces kept
+/// as DIR/checkpoint.prev.bin (a hard link made before the new file is complete, so at every
+/// instant both names hold a complete checkpoint once two were written).
+void rotate_and_write(const std::filesystem::path& dir, const std::function<void(std::ostream&)>& writer) {
+  namespace fs = std::filesystem;
+  const fs::path current = dir / checkpoint_file_name, prev = dir / checkpoint_prev_name;
+  std::error_code ec;
+  if (fs::exists(current, ec)) {
+    // prev ← current before current is replaced: a link, renamed over the old prev (atomic).
+    const fs::path link = dir / (std::string(checkpoint_prev_name) + ".link");
+    fs::remove(link, ec);
+    fs::create_hard_link(current, link, ec);
+    if (!ec) fs::rename(link, prev, ec);
+    if (ec) {  // a file system without hard links: copy instead
+      std::ifstream in(current, std::ios::binary);
+      write_file_atomic(prev, std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()});
+    }
   }
-  Bytes file;
-  file.raw(magic, sizeof magic);
-  file.put(checkpoint_format_version);
-  file.put(static_cast<std::uint32_t>(D));
-  file.put(static_cast<std::uint64_t>(payload.str().size()));
-  file.put(fnv1a64(payload.str()));
-  std::string out = file.str();
-  out += payload.str();
+  write_file_atomic(current, writer);
+}
+
+}  // namespace
+
+template <int D>
+std::string encode_checkpoint(const State<D>& s, const StepStats& stats, const RunCursor& cursor, const std::string& case_toml) {
+  HashSink payload;
+  encode_payload<D>(payload, s, stats, cursor, case_toml);
+  std::string out;
+  out.reserve(header_size + payload.size);
+  StringSink sink{out};
+  encode_header<D>(sink, payload);
+  encode_payload<D>(sink, s, stats, cursor, case_toml);
   return out;
+}
+
+template <int D>
+void write_checkpoint(const std::filesystem::path& dir, const State<D>& s, const StepStats& stats, const RunCursor& cursor,
+                      const std::string& case_toml) {
+  HashSink payload;
+  encode_payload<D>(payload, s, stats, cursor, case_toml);
+  rotate_and_write(dir, [&](std::ostream& os) {
+    StreamSink sink{os};
+    encode_header<D>(sink, payload);
+    encode_payload<D>(sink, s, stats, cursor, case_toml);
+  });
 }
 
 template <int D>
@@ -328,21 +397,7 @@ void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, R
 }
 
 void write_checkpoint_file(const std::filesystem::path& dir, const std::string& bytes) {
-  namespace fs = std::filesystem;
-  const fs::path current = dir / checkpoint_file_name, prev = dir / checkpoint_prev_name;
-  std::error_code ec;
-  if (fs::exists(current, ec)) {
-    // prev ← current before current is replaced: a link, renamed over the old prev (atomic).
-    const fs::path link = dir / (std::string(checkpoint_prev_name) + ".link");
-    fs::remove(link, ec);
-    fs::create_hard_link(current, link, ec);
-    if (!ec) fs::rename(link, prev, ec);
-    if (ec) {  // a file system without hard links: copy instead
-      std::ifstream in(current, std::ios::binary);
-      write_file_atomic(prev, std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()});
-    }
-  }
-  write_file_atomic(current, bytes);
+  rotate_and_write(dir, [&](std::ostream& os) { os.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
 
 namespace {
@@ -397,6 +452,10 @@ bool change_is_safe(const std::string& key) {
 }
 
 template std::string encode_checkpoint<2>(const State<2>&, const StepStats&, const RunCursor&, const std::string&);
+template void write_checkpoint<2>(const std::filesystem::path&, const State<2>&, const StepStats&, const RunCursor&,
+                                  const std::string&);
+template void write_checkpoint<3>(const std::filesystem::path&, const State<3>&, const StepStats&, const RunCursor&,
+                                  const std::string&);
 template std::string encode_checkpoint<3>(const State<3>&, const StepStats&, const RunCursor&, const std::string&);
 template void decode_checkpoint<2>(const CheckpointFile&, State<2>&, StepStats&, RunCursor&);
 template void decode_checkpoint<3>(const CheckpointFile&, State<3>&, StepStats&, RunCursor&);

@@ -93,6 +93,12 @@ std::string encode_checkpoint(const State<D>& s, const StepStats& stats, const R
 template <int D>
 void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, RunCursor& cursor);
 
+/// Write the checkpoint of `s` as DIR/checkpoint.bin, streamed (no copy of the state is
+/// built in memory), with the rotation of write_checkpoint_file.
+template <int D>
+void write_checkpoint(const std::filesystem::path& dir, const State<D>& s, const StepStats& stats, const RunCursor& cursor,
+                      const std::string& case_toml);
+
 /// Write `bytes` as DIR/checkpoint.bin through write_file_atomic, keeping the one it
 /// replaces as DIR/checkpoint.prev.bin (a hard link made before the new file is complete,
 /// so at every instant both names hold a complete checkpoint once two were written).

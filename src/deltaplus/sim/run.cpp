@@ -383,7 +383,7 @@ int run_case_d(const Case& c, const RunOptions& opts) {
   auto save_checkpoint = [&] {
     ScopedTimer t(sim.integrator().timers(), Stage::output);
     cursor.frame = out.frames();
-    write_checkpoint_file(dir, encode_checkpoint(s, sim.integrator().stats(), cursor, case_text));
+    write_checkpoint(dir, s, sim.integrator().stats(), cursor, case_text);
     last_save_step = s.step;
     last_save_wall = std::chrono::steady_clock::now();
   };
