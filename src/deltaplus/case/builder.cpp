@@ -121,6 +121,23 @@ WallGeometry<D> wall_geometry(const WallSpec& w, double depth) {
   return g;
 }
 
+/// One ghost at rest pressure (p_b, ρ0), moving with `velocity` (a wall's, or a body's,
+/// placed at every stage), owned by a wall (owner ≥ 0) or body (owner < 0).
+template <int D>
+void add_ghost(GhostParticles<D>& g, const FluidParams<D>& par, const Vec<D>& x, const Vec<D>& velocity, bool no_slip,
+               std::int32_t owner, const Vec<D>& body_pos) {
+  g.pos.push_back(x);
+  g.wall_vel.push_back(velocity);
+  g.wall_acc.push_back(Vec<D>::Zero());
+  g.p.push_back(par.background_pressure);
+  g.rho.push_back(par.rho0);
+  g.visc_vel.push_back(velocity);
+  g.no_slip.push_back(no_slip ? 1 : 0);
+  g.owner.push_back(owner);
+  g.id.push_back(static_cast<std::int64_t>(g.pos.size() - 1));
+  g.body_pos.push_back(body_pos);
+}
+
 template <int D>
 bool inside_periodic_range(const Box<D>& b, const Vec<D>& x) {
   for (int k = 0; k < D; ++k)
@@ -198,16 +215,7 @@ State<D> build_state(const Case& c) {
     lattice.for_each_in(wg.lo(), wg.hi(), [&](const Index& idx, const Vec<D>& x) {
       if (!wg.holds_ghost(x) || !inside_periodic_range(s.domain, x)) return;
       if (!ghost_site.emplace(idx, g.pos.size()).second) return;
-      g.pos.push_back(x);
-      g.wall_vel.push_back(uw);
-      g.wall_acc.push_back(Vec<D>::Zero());
-      g.p.push_back(s.params.background_pressure);
-      g.rho.push_back(s.params.rho0);
-      g.visc_vel.push_back(uw);
-      g.no_slip.push_back(info.no_slip ? 1 : 0);
-      g.owner.push_back(static_cast<std::int32_t>(wi));
-      g.id.push_back(static_cast<std::int64_t>(g.pos.size() - 1));
-      g.body_pos.push_back(Vec<D>::Zero());
+      add_ghost<D>(g, s.params, x, uw, info.no_slip, static_cast<std::int32_t>(wi), Vec<D>::Zero());
       ++info.ghosts;
     });
     s.walls.push_back(info);
@@ -257,16 +265,7 @@ State<D> build_state(const Case& c) {
     lattice.for_each_in(geom.shape.lo, geom.shape.hi, [&](const Index& idx, const Vec<D>& x) {
       if (!geom.shape.contains(x) || geom.shape.distance_to_surface(x) >= support) return;
       if (!ghost_site.emplace(idx, g.pos.size()).second) return;
-      g.pos.push_back(x);
-      g.wall_vel.push_back(Vec<D>::Zero());
-      g.wall_acc.push_back(Vec<D>::Zero());
-      g.p.push_back(s.params.background_pressure);
-      g.rho.push_back(s.params.rho0);
-      g.visc_vel.push_back(Vec<D>::Zero());
-      g.no_slip.push_back(no_slip ? 1 : 0);
-      g.owner.push_back(owner);
-      g.id.push_back(static_cast<std::int64_t>(g.pos.size() - 1));
-      g.body_pos.push_back(Rt * (x - body.x));
+      add_ghost<D>(g, s.params, x, Vec<D>::Zero(), no_slip, owner, Vec<D>(Rt * (x - body.x)));
       ++count;
     });
     if (count == 0)
