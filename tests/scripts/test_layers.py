@@ -20,10 +20,11 @@ LAYERS = [
     ("fluid", ["core", "geometry", "neighbors", "model"]),
     ("boundary", ["core", "geometry", "neighbors", "model", "fluid"]),
     ("bodies", ["core", "geometry", "neighbors", "model", "fluid"]),
-    ("time", ["core", "geometry", "neighbors", "model", "fluid", "boundary", "bodies"]),
+    ("refinement", ["core", "geometry", "neighbors", "model", "fluid", "boundary", "bodies"]),
+    ("time", ["core", "geometry", "neighbors", "model", "fluid", "boundary", "bodies", "refinement"]),
     ("io", ["core", "geometry", "neighbors", "model"]),
-    ("case", ["core", "geometry", "neighbors", "model", "fluid", "boundary", "bodies", "io"]),
-    ("sim", ["core", "geometry", "neighbors", "model", "fluid", "boundary", "bodies", "time", "io", "case"]),
+    ("case", ["core", "geometry", "neighbors", "model", "fluid", "boundary", "bodies", "refinement", "io"]),
+    ("sim", ["core", "geometry", "neighbors", "model", "fluid", "boundary", "bodies", "refinement", "time", "io", "case"]),
 ]
 for name, below in LAYERS:
     BELOW[name] = set(below) | {name}

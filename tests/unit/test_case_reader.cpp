@@ -571,6 +571,22 @@ velocity = [1.5, 0.25]
 ramp_time = 0.75
 layers = 5
 outlet_min_speed = 0.2
+[[refinement]]
+name = "near"
+min = [1.0, 0.0]
+max = [2.0, 0.001]
+[[refinement]]
+level = 2
+shape = "circle"
+center = [1.5, 0.0005]
+radius = 0.0003
+[[refinement]]
+shape = "polygon"
+vertices = [[1.1, 0.0001], [1.2, 0.0001], [1.1, 0.0003]]
+[[refinement]]
+shape = "body"
+body = "fish"
+distance = 0.0001
 
 [[probes]]
 name = "p1"

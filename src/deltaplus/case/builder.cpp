@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -17,6 +18,8 @@
 #include "deltaplus/geometry/body_layers.hpp"
 #include "deltaplus/geometry/outline.hpp"
 #include "deltaplus/geometry/shapes.hpp"
+#include "deltaplus/refinement/apr.hpp"
+#include "deltaplus/refinement/zones.hpp"
 
 namespace dp {
 
@@ -404,8 +407,27 @@ void seed_open_boundary(const Case& c, const Lattice<D>& lattice, const std::vec
 }
 }  // namespace
 
+namespace {
+/// A refined level's share of the case (build_levels): the fluid sites `keep_fluid` accepts,
+/// wall ghosts within [lo, hi] only.
+template <int D>
+struct LevelClip {
+  std::function<bool(const Vec<D>&)> keep_fluid;
+  Vec<D> lo, hi;
+};
+
+template <int D>
+State<D> build_level(const Case& c, const LevelClip<D>* clip);
+}  // namespace
+
 template <int D>
 State<D> build_state(const Case& c) {
+  return build_level<D>(c, nullptr);
+}
+
+namespace {
+template <int D>
+State<D> build_level(const Case& c, const LevelClip<D>* clip) {
   State<D> s;
   s.params = make_params<D>(c);
   const double dx = c.resolution.dx;
@@ -450,6 +472,7 @@ State<D> build_state(const Case& c) {
     const Vec<D> uw = to_vec<D>(c.walls[wi].velocity);
     lattice.for_each_in(wg.lo(), wg.hi(), [&](const Index& idx, const Vec<D>& x) {
       if (!wg.holds_ghost(x) || !inside_periodic_range(s.domain, x)) return;
+      if (clip != nullptr && ((x.array() < clip->lo.array()).any() || (x.array() > clip->hi.array()).any())) return;
       if (!ghost_site.emplace(idx, g.pos.size()).second) return;
       add_ghost<D>(g, s.params, x, uw, info.no_slip, static_cast<std::int32_t>(wi), Vec<D>::Zero());
       ++info.ghosts;
@@ -680,6 +703,10 @@ State<D> build_state(const Case& c) {
       if (in_wall) return;
       for (const auto& bs : body_shapes)
         if (bs.contains(x)) return;  // the body displaces the fluid
+      if (clip != nullptr && !clip->keep_fluid(x)) {
+        ++placed;  // placed on another level
+        return;
+      }
       if (!fluid_site.emplace(idx, f.pos.size()).second) return;
       Vec<D> u;
       double rho;
@@ -705,7 +732,7 @@ State<D> build_state(const Case& c) {
       problem(spec.src, key, fmt::format("holds no lattice point: the block is smaller than resolution.dx = {}", dx));
   }
   if (!problems.empty()) throw CaseErrors(problems);
-  if (f.pos.empty()) throw CaseErrors({{c.file, 0, "fluid", "the case has no fluid particle"}});
+  if (f.pos.empty() && clip == nullptr) throw CaseErrors({{c.file, 0, "fluid", "the case has no fluid particle"}});
   block_start.push_back(f.pos.size());
   for (std::size_t bi = 0; bi < c.fluids.size(); ++bi)
     if (c.fluids[bi].arrangement == Arrangement::relaxed)
@@ -754,7 +781,228 @@ State<D> build_state(const Case& c) {
   }
   return s;
 }
+}  // namespace
 
+
+namespace {
+/// The shape moved by d.
+template <int D>
+Shape<D> translated(Shape<D> shape, const Vec<D>& d) {
+  shape.lo += d;
+  shape.hi += d;
+  shape.center += d;
+  if constexpr (D == 2)
+    for (auto& v : shape.vertices) v += d;
+  return shape;
+}
+
+template <int D>
+Shape<D> zone_shape(const RefinementSpec& z) {
+  switch (z.shape) {
+    case ZoneShape::box:
+      return Shape<D>::make_box(to_vec<D>(z.min), to_vec<D>(z.max));
+    case ZoneShape::circle:
+      return Shape<D>::make_circle(to_vec<D>(z.center), z.radius);
+    case ZoneShape::polygon: {
+      std::vector<Eigen::Vector2d> v;
+      for (const auto& p : z.vertices) v.emplace_back(p.at(0), p.at(1));
+      return Shape<D>::make_polygon(v);
+    }
+    case ZoneShape::body:
+      break;
+  }
+  return {};
+}
+
+/// Level k's zones from the specs, attached ones in the frames of `bodies` at t = 0.
+template <int D>
+void place_zones(const Case& c, const std::vector<RigidBody<D>>& bodies, Refinement<D>& r,
+                 std::vector<CaseProblem>& problems) {
+  r.zones.clear();
+  for (std::size_t i = 0; i < c.refinement.size(); ++i) {
+    const auto& spec = c.refinement[i];
+    RefinementZone<D> z;
+    z.name = spec.name;
+    z.level = spec.level;
+    z.grow = spec.distance;
+    if (spec.shape != ZoneShape::body) z.shape = zone_shape<D>(spec);
+    if (!spec.body.empty()) {
+      const auto it =
+          std::find_if(bodies.begin(), bodies.end(), [&](const RigidBody<D>& b) { return b.name == spec.body; });
+      if (it == bodies.end()) {
+        std::vector<std::string> names;
+        for (const auto& b : bodies) names.push_back(b.name);
+        problems.push_back({spec.src.file.empty() ? c.file : spec.src.file, spec.src.line, "body",
+                            fmt::format("no body named '{}' (bodies: {})", spec.body,
+                                        names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", ")))});
+        continue;
+      }
+      z.body = static_cast<int>(it - bodies.begin());
+      if (spec.shape == ZoneShape::body) {
+        z.shape = it->outline;
+        z.bends = it->undulates();
+      } else {
+        z.shape = shape_in_body_frame<D>(z.shape, it->motion.x, rotation(it->motion).transpose());
+      }
+    }
+    r.zones.push_back(std::move(z));
+  }
+}
+}  // namespace
+
+template <int D>
+LevelSet<D> build_levels(const Case& c) {
+  LevelSet<D> out;
+  if (c.refinement.empty()) {
+    out.states.push_back(build_state<D>(c));
+    return out;
+  }
+  std::vector<CaseProblem> problems;
+  auto problem = [&](const SourceRef& src, std::string key, std::string msg) {
+    problems.push_back({src.file.empty() ? c.file : src.file, src.line, std::move(key), std::move(msg)});
+  };
+  int L = 0;
+  for (const auto& z : c.refinement) L = std::max(L, z.level);
+  for (int k = 1; k < L; ++k)
+    if (std::none_of(c.refinement.begin(), c.refinement.end(), [k](const RefinementSpec& z) { return z.level == k; }))
+      for (const auto& z : c.refinement)
+        if (z.level > k)
+          problem(z.src, "level",
+                  fmt::format("a zone of level {} lies inside zones of level {}, and the case has none", z.level, k));
+  if (!problems.empty()) throw CaseErrors(problems);
+
+  auto& ref = out.refinement;
+  const double dx0 = c.resolution.dx;
+  auto dx_of = [&](int k) { return dx0 / std::pow(2.0, k); };
+  for (int k = 1; k <= L; ++k) ref.bands.push_back(refinement_bands(dx_of(k - 1), c.resolution.h_over_dx * dx_of(k)));
+  ref.body_level = c.bodies.empty() ? 0 : L;
+
+  out.states.push_back(build_state<D>(c));
+  place_zones<D>(c, out.states[0].bodies, ref, problems);
+  if (!problems.empty()) throw CaseErrors(problems);
+  const Box<D>& domain = out.states[0].domain;
+  for (int k = 1; k <= L; ++k) {
+    const auto& bands = ref.bands[static_cast<std::size_t>(k - 1)];
+    Case ck = c;
+    ck.resolution.dx = dx_of(k);
+    ck.open_boundary.enabled = false;
+    const ZoneDistance<D> phi(ref, k, out.states[0].bodies, 0.0, bands.unsplit + dx_of(k - 1));
+    LevelClip<D> clip;
+    // The level's particles are the daughters of the level-(k−1) sites that split: a site of
+    // this lattice belongs to the coarser site whose cell holds it.
+    const Vec<D> origin = to_vec<D>(c.resolution.origin);
+    const double dx_coarse = dx_of(k - 1);
+    clip.keep_fluid = [&phi, &bands, origin, dx_coarse](const Vec<D>& x) {
+      Vec<D> mother;
+      for (int a = 0; a < D; ++a)
+        mother[a] = origin[a] + (std::floor((x[a] - origin[a]) / dx_coarse) + 0.5) * dx_coarse;
+      return phi(mother) < bands.split;
+    };
+    // Walls' ghosts near the zones only (everywhere if a zone moves with a body).
+    clip.lo = Vec<D>::Constant(-std::numeric_limits<double>::infinity());
+    clip.hi = Vec<D>::Constant(std::numeric_limits<double>::infinity());
+    bool fixed = true;
+    Vec<D> lo = Vec<D>::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& z : ref.zones) {
+      if (z.level != k) continue;
+      fixed = fixed && z.body < 0;
+      lo = lo.cwiseMin(Vec<D>(z.shape.lo.array() - z.grow));
+      hi = hi.cwiseMax(Vec<D>(z.shape.hi.array() + z.grow));
+    }
+    if (fixed) {
+      const double reach = bands.unsplit + 2.0 * c.resolution.h_over_dx * dx_of(k) + dx_of(k - 1);
+      clip.lo = lo.array() - reach;
+      clip.hi = hi.array() + reach;
+    }
+    out.states.push_back(build_level<D>(ck, &clip));
+  }
+  // The bodies live on the finest level: zones attached to them follow its bodies' frames (an
+  // undulating profile is moved onto its level's lattice rows, by less than a spacing).
+  if (ref.body_level > 0) {
+    const auto& fine_bodies = out.states[static_cast<std::size_t>(L)].bodies;
+    const auto& coarse_bodies = out.states[0].bodies;
+    for (auto& z : ref.zones) {
+      if (z.body < 0) continue;
+      const auto& b = fine_bodies[static_cast<std::size_t>(z.body)];
+      const auto& b0 = coarse_bodies[static_cast<std::size_t>(z.body)];
+      if (z.bends || c.refinement[static_cast<std::size_t>(&z - ref.zones.data())].shape == ZoneShape::body)
+        z.shape = b.outline;
+      else
+        z.shape = translated<D>(z.shape, Vec<D>(rotation(b.motion).transpose() * (b0.motion.x - b.motion.x)));
+    }
+    for (int k = 0; k < L; ++k) {  // the coarser levels keep no body: their particles there are passive
+      auto& s = out.states[static_cast<std::size_t>(k)];
+      std::vector<std::uint32_t> keep;
+      for (std::size_t g = 0; g < s.ghosts.size(); ++g)
+        if (s.ghosts.owner[g] >= 0) keep.push_back(static_cast<std::uint32_t>(g));
+      gather(s.ghosts, s.ghosts.size(), keep);
+      s.bodies.clear();
+    }
+  }
+  const auto& body_state = out.states[static_cast<std::size_t>(ref.body_level)];
+  std::vector<ZoneDistance<D>> phi;
+  for (int k = 1; k <= L; ++k)
+    phi.emplace_back(ref, k, body_state.bodies, 0.0, ref.bands[static_cast<std::size_t>(k - 1)].unsplit + dx_of(k - 1));
+  auto first_zone = [&](int k) -> const RefinementSpec& {
+    return *std::find_if(c.refinement.begin(), c.refinement.end(), [k](const RefinementSpec& z) { return z.level == k; });
+  };
+  for (int k = 0; k <= L; ++k) {
+    auto& f = out.states[static_cast<std::size_t>(k)].fluid;
+    f.split.assign(f.size(), 0);
+    if (k < L) {
+      const auto& next = phi[static_cast<std::size_t>(k)];
+      const double split = ref.bands[static_cast<std::size_t>(k)].split;
+      for (std::size_t i = 0; i < f.size(); ++i) f.split[i] = next(f.pos[i]) < split ? 1 : 0;
+    }
+    update_activity<D>(f, k >= 1 ? &phi[static_cast<std::size_t>(k - 1)] : nullptr,
+                       k < L ? &phi[static_cast<std::size_t>(k)] : nullptr);
+    // Nested deeply enough: a level-k particle's sources on level k − 1 must be active there.
+    if (k >= 2) {
+      const double h_coarse = c.resolution.h_over_dx * dx_of(k - 1);
+      double worst = -std::numeric_limits<double>::infinity();
+      for (const auto& x : f.pos) worst = std::max(worst, phi[static_cast<std::size_t>(k - 2)](x) + 2.0 * h_coarse);
+      if (worst > 0.0)
+        problem(first_zone(k).src, "level",
+                fmt::format("the level-{} zones must lie inside the level-{} zones by at least {:.4g} (their band "
+                            "{:.4g} and one kernel support of level {}, 2h = {:.4g}); they come {:.4g} too near",
+                            k, k - 1, ref.bands[static_cast<std::size_t>(k - 1)].split + 2.0 * h_coarse,
+                            ref.bands[static_cast<std::size_t>(k - 1)].split, k - 1, 2.0 * h_coarse, worst));
+    }
+  }
+  if (ref.body_level > 0) {  // no active particle of a coarser level may see a body
+    const auto& s = body_state;
+    const double reach = 2.0 * c.resolution.h_over_dx * dx_of(L - 1) + dx_of(L);
+    for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+      double worst = -std::numeric_limits<double>::infinity();
+      for (std::size_t g = 0; g < s.ghosts.size(); ++g)
+        if (s.ghosts.owner[g] == -static_cast<std::int32_t>(b) - 1)
+          worst = std::max(worst, phi[static_cast<std::size_t>(L - 1)](s.ghosts.pos[g]) + reach);
+      if (worst > 0.0)
+        problem(c.bodies[b].src, "bodies",
+                fmt::format("body '{}' must lie inside the finest refinement zones (level {}) by at least {:.4g} "
+                            "(a kernel support of level {} and a spacing); it comes {:.4g} too near their edge",
+                            s.bodies[b].name, L, reach, L - 1, worst));
+    }
+  }
+  {  // the open boundaries' buffers stay on level 0, clear of the zones
+    const auto& f0 = out.states[0].fluid;
+    const double unsplit = ref.bands[0].unsplit;
+    for (std::size_t i = 0; i < f0.size(); ++i)
+      if (f0.is_buffer(i) && phi[0](f0.pos[i]) < unsplit) {
+        problem(first_zone(1).src, "refinement",
+                fmt::format("reaches the open boundary's buffers: keep the level-1 zones {:.4g} from the inlet and "
+                            "outlet planes",
+                            unsplit));
+        break;
+      }
+  }
+  if (!problems.empty()) throw CaseErrors(problems);
+  for (int k = 1; k <= L; ++k) out.states[static_cast<std::size_t>(k)].setup_notes.clear();
+  return out;
+}
+
+template LevelSet<2> build_levels<2>(const Case&);
+template LevelSet<3> build_levels<3>(const Case&);
 template State<2> build_state<2>(const Case&);
 template State<3> build_state<3>(const Case&);
 template FluidParams<2> make_params<2>(const Case&);

@@ -123,6 +123,14 @@ struct Words<SnapshotMode> {
 };
 
 /// Where a value came from, for error messages ("file:line").
+/// The shape of a refined zone: a box, circle (sphere in 3D) or polygon (2D), or a band around
+/// a body's own surface.
+enum class ZoneShape { box, circle, polygon, body };
+template <>
+struct Words<ZoneShape> {
+  static constexpr std::array<std::string_view, 4> all{"box", "circle", "polygon", "body"};
+};
+
 struct SourceRef {
   std::string file;
   int line = 0;
@@ -268,6 +276,23 @@ struct BodySpec {
   }
 };
 
+/// A refined zone (adaptive particle refinement, model/refinement.hpp): the fluid within
+/// `distance` of the shape has spacing resolution.dx / 2^level. A zone of level k lies inside
+/// the zones of level k − 1. With `body` it is given at t = 0 and moves with that body; shape
+/// "body" is a band around the body's own surface (bent with a swimming foil).
+struct RefinementSpec {
+  std::string name;
+  int level = 1;
+  ZoneShape shape = ZoneShape::box;
+  Vector min, max;               ///< box
+  Vector center;                 ///< circle
+  double radius = 0.0;           ///< circle
+  std::vector<Vector> vertices;  ///< polygon (2D)
+  std::string body;              ///< attached to this body ("": fixed in the world)
+  double distance = 0.0;         ///< the zone reaches this far beyond the shape's surface
+  SourceRef src;
+};
+
 struct ProbeSpec {
   std::string name;
   Vector position;  ///< pressure probe, SPH-interpolated from fluid only
@@ -327,6 +352,7 @@ struct Case {
   std::vector<WallSpec> walls;
   std::vector<BodySpec> bodies;
   OpenBoundarySpec open_boundary;
+  std::vector<RefinementSpec> refinement;
   std::vector<ProbeSpec> probes;
   std::vector<GaugeSpec> gauges;
   OutputSpec output;

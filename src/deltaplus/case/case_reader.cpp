@@ -299,6 +299,14 @@ void read_open_boundary(Section s, Reader& r, const toml::node* node, const Case
     s.problem("velocity", fmt::format("the inflow is along +x: the x component must be > 0, got {}", o.velocity[0]));
 }
 
+void read_refinement(Section& s, Reader& r, RefinementSpec& z) {
+  z.src = s.src();
+  const Context c = read_keys(s, r, "refinement", z);
+  if (!c.ok("shape")) return;
+  if (z.shape == ZoneShape::box && have(s, c, "min") && have(s, c, "max")) check_ordered(s, z.min, z.max);
+  if (z.shape == ZoneShape::polygon) check_polygon(s, c, r, z.vertices, "refinement zone");
+}
+
 void read_probe(Section& s, Reader& r, ProbeSpec& p) {
   p.src = s.src();
   read_keys(s, r, "probes", p);
@@ -388,6 +396,7 @@ Case read_table(const toml::table& root, Reader& r, const std::string& default_n
   c.bodies = read_list<BodySpec>(r, root, "bodies", "body", false, read_body);
   read_open_boundary(Section(r, root.get("open_boundary"), "open_boundary"), r, root.get("open_boundary"), c,
                      c.open_boundary);
+  c.refinement = read_list<RefinementSpec>(r, root, "refinement", "zone", false, read_refinement);
   c.probes = read_list<ProbeSpec>(r, root, "probes", "probe", false, read_probe);
   c.gauges = read_list<GaugeSpec>(r, root, "gauges", "gauge", false, read_gauge);
   read_output(Section(r, root.get("output"), "output"), r, c.output);

@@ -653,6 +653,83 @@ const std::vector<Key<OpenBoundarySpec>>& keys<OpenBoundarySpec>() {
   return k;
 }
 
+// [[refinement]]: the geometry keys of each shape.
+template <ZoneShape S>
+Use zone_geometry(const RefinementSpec& z, const Context& c) {
+  if (!c.ok("shape")) return skip;
+  if (z.shape != S) return reject(fmt::format("does not apply to shape = \"{}\"", word(z.shape)));
+  if (S == ZoneShape::box) return required(" (a box needs min and max)");
+  if (S == ZoneShape::circle) return required(" (a circle needs center and radius)");
+  return c.dim == 3 ? skip : required(" (a polygon needs vertices)");
+}
+Use zone_body(const RefinementSpec& z, const Context& c) {
+  return c.ok("shape") && z.shape == ZoneShape::body ? required(" (shape = \"body\" is a band around a body)")
+                                                     : optional;
+}
+
+template <>
+const std::vector<Key<RefinementSpec>>& keys<RefinementSpec>() {
+  static const std::vector<Key<RefinementSpec>> k = {
+      {.name = "name",
+       .field = &RefinementSpec::name,
+       .doc = "",
+       .default_note = "`zone<i>`",
+       .allowed_note = "unique among the zones"},
+      {.name = "level",
+       .field = &RefinementSpec::level,
+       .doc = "the fluid inside has spacing `resolution.dx` / 2^level; a zone of level k lies inside the zones of "
+              "level k − 1",
+       .range = {1.0, 8.0}},
+      {.name = "shape",
+       .field = word_ref<&RefinementSpec::shape>(),
+       .doc = "a circle is a sphere in 3D; polygons are 2D only; `\"body\"`: a band around the body named by `body`"},
+      {.name = "min",
+       .field = &RefinementSpec::min,
+       .doc = "lower corner of the box",
+       .rule = zone_geometry<ZoneShape::box>,
+       .default_note = "**required** for a box",
+       .allowed_note = "`min < max` on every axis; box only"},
+      {.name = "max",
+       .field = &RefinementSpec::max,
+       .doc = "upper corner of the box",
+       .rule = zone_geometry<ZoneShape::box>,
+       .default_note = "**required** for a box",
+       .allowed_note = "box only"},
+      {.name = "center",
+       .field = &RefinementSpec::center,
+       .doc = "the circle's centre",
+       .rule = zone_geometry<ZoneShape::circle>,
+       .default_note = "**required** for a circle",
+       .allowed_note = "circle only"},
+      {.name = "radius",
+       .field = &RefinementSpec::radius,
+       .doc = "",
+       .range = positive,
+       .rule = zone_geometry<ZoneShape::circle>,
+       .default_note = "**required** for a circle",
+       .allowed_note = "circle only"},
+      {.name = "vertices",
+       .field = &RefinementSpec::vertices,
+       .doc = "the polygon's corners, in order",
+       .rule = zone_geometry<ZoneShape::polygon>,
+       .count = Count::points,
+       .default_note = "**required** for a polygon",
+       .allowed_note = "at least 3, enclosing some area; polygon only"},
+      {.name = "body",
+       .field = &RefinementSpec::body,
+       .doc = "the zone moves with this body (its geometry is given at t = 0); with `shape = \"body\"` the band "
+              "around it",
+       .rule = zone_body,
+       .default_note = "none: fixed in the world",
+       .allowed_note = "the name of a body"},
+      {.name = "distance",
+       .field = &RefinementSpec::distance,
+       .doc = "the zone reaches this far beyond the shape's surface",
+       .range = non_negative},
+  };
+  return k;
+}
+
 template <>
 const std::vector<Key<ProbeSpec>>& keys<ProbeSpec>() {
   static const std::vector<Key<ProbeSpec>> k = {
@@ -1009,6 +1086,7 @@ DP_SCHEMA_INSTANTIATE(FluidSpec)
 DP_SCHEMA_INSTANTIATE(WallSpec)
 DP_SCHEMA_INSTANTIATE(BodySpec)
 DP_SCHEMA_INSTANTIATE(OpenBoundarySpec)
+DP_SCHEMA_INSTANTIATE(RefinementSpec)
 DP_SCHEMA_INSTANTIATE(ProbeSpec)
 DP_SCHEMA_INSTANTIATE(GaugeSpec)
 DP_SCHEMA_INSTANTIATE(OutputSpec)

@@ -177,6 +177,7 @@ void for_each_table(F&& f) {
   f(TableOf<OpenBoundarySpec>{"open_boundary", &Case::open_boundary, nullptr,
                               [](const Case& c) { return c.open_boundary.enabled; }},
     keys<OpenBoundarySpec>());
+  f(TableOf<RefinementSpec>{"refinement", nullptr, &Case::refinement}, keys<RefinementSpec>());
   f(TableOf<ProbeSpec>{"probes", nullptr, &Case::probes}, keys<ProbeSpec>());
   f(TableOf<GaugeSpec>{"gauges", nullptr, &Case::gauges}, keys<GaugeSpec>());
   f(TableOf<OutputSpec>{"output", &Case::output}, keys<OutputSpec>());

@@ -38,7 +38,9 @@ ShiftStats apply_shifting(const ShiftIn<D>& in, const ShiftParams& p, const Shif
   std::size_t capped = 0;
 #pragma omp parallel for schedule(static) reduction(+ : capped)
   for (std::size_t i = 0; i < n; ++i) {
-    if (is_buffer(in.kind, i)) continue;  // open-boundary buffers follow their own rules
+    // Open-boundary buffers follow their own rules; passive particles of a refined run move
+    // with the velocity interpolated from the other level (refinement/apr.hpp).
+    if (is_buffer(in.kind, i) || is_passive(in.passive, i)) continue;
     out.shift_normal[i] = Vec<D>::Zero();
     const double rhoi = rho[i];
     Vec<D> sum = Vec<D>::Zero();
@@ -128,7 +130,7 @@ ShiftStats apply_shifting(const ShiftIn<D>& in, const ShiftParams& p, const Shif
     // tank: −0.46 % of volume in 10 periods, the whole fluid drifting with it).
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      if (is_buffer(in.kind, i) || surface_of[i] != interior) continue;
+      if (is_buffer(in.kind, i) || is_passive(in.passive, i) || surface_of[i] != interior) continue;
       const Vec<D> dri = shift[i];
       double d = -dri.dot(wall_gradient[i]);
       in.pairs.fluid(i, [&](std::uint32_t j, const Vec<D>& rij, double r2) {

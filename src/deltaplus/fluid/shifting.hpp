@@ -26,6 +26,7 @@ struct ShiftIn {
   double ghost_volume = 0.0;
   double dt = 0.0;     ///< the step just taken
   double u_max = 0.0;  ///< the largest fluid speed
+  std::span<const std::uint8_t> passive;  ///< refinement: passive particles are not shifted (empty: none)
 };
 
 /// What the shift writes: the positions it moves, the densities (density_update only), the

@@ -200,6 +200,40 @@ std::string CheckpointFile::meta(const std::string& key) const {
 
 namespace {
 
+/// The tag of a level's section: the level-0 tags as they always were ("FLUI"), level k ≥ 1's
+/// as its first two letters and k ("FL01").
+std::string level_tag(std::string_view tag, int level) {
+  return level == 0 ? std::string(tag) : fmt::format("{}{:02d}", tag.substr(0, 2), level);
+}
+
+template <int D, class Sink>
+void encode_level(Sink& sink, const State<D>& s, const StepStats& stats, int level) {
+  section(sink, level_tag("STAT", level), [&](auto& b) {
+    b.put(static_cast<std::uint64_t>(stats.singular_L));
+    b.put(static_cast<std::uint64_t>(stats.surface.surface));
+    b.put(static_cast<std::uint64_t>(stats.surface.region));
+    b.put(stats.shift.max_shift);
+    b.put(stats.shift.mean_shift);
+    b.put(static_cast<std::uint64_t>(stats.shift.capped));
+  });
+  section(sink, level_tag("FLUI", level), [&](auto& b) {
+    b.put(s.fluid.spacing);
+    put_arrays(b, s.fluid);
+  });
+  section(sink, level_tag("GHOS", level), [&](auto& b) {
+    b.put(s.ghosts.volume);
+    put_arrays(b, s.ghosts);
+  });
+  section(sink, level_tag("GRID", level), [&](auto& b) { b.array(s.fluid_grid.built_pos); });
+  // The ghosts' positions at their grid's last sort: moving bodies carry their ghosts across
+  // cells between sorts, and the resumed run must keep the cells that sort gave them.
+  section(sink, level_tag("GGRD", level), [&](auto& b) { b.array(s.ghost_grid.built_pos); });
+  section(sink, level_tag("BODY", level), [&](auto& b) {
+    b.put(static_cast<std::uint64_t>(s.bodies.size()));
+    for (const auto& body : s.bodies) body.for_each_state([&](double v) { b.put(v); });
+  });
+}
+
 template <int D, class Sink>
 void encode_payload(Sink& sink, const State<D>& s, const StepStats& stats, const RunCursor& cursor,
                     const std::string& case_toml) {
@@ -219,31 +253,20 @@ void encode_payload(Sink& sink, const State<D>& s, const StepStats& stats, const
     b.put(cursor.next_probe);
     b.put(cursor.frame);
   });
-  section(sink, "STAT", [&](auto& b) {
-    b.put(static_cast<std::uint64_t>(stats.singular_L));
-    b.put(static_cast<std::uint64_t>(stats.surface.surface));
-    b.put(static_cast<std::uint64_t>(stats.surface.region));
-    b.put(stats.shift.max_shift);
-    b.put(stats.shift.mean_shift);
-    b.put(static_cast<std::uint64_t>(stats.shift.capped));
-  });
-  section(sink, "FLUI", [&](auto& b) {
-    b.put(s.fluid.spacing);
-    put_arrays(b, s.fluid);
-  });
-  section(sink, "GHOS", [&](auto& b) {
-    b.put(s.ghosts.volume);
-    put_arrays(b, s.ghosts);
-  });
-  section(sink, "GRID", [&](auto& b) { b.array(s.fluid_grid.built_pos); });
-  // The ghosts' positions at their grid's last sort: moving bodies carry their ghosts across
-  // cells between sorts, and the resumed run must keep the cells that sort gave them.
-  section(sink, "GGRD", [&](auto& b) { b.array(s.ghost_grid.built_pos); });
-  section(sink, "BODY", [&](auto& b) {
-    b.put(static_cast<std::uint64_t>(s.bodies.size()));
-    for (const auto& body : s.bodies) body.for_each_state([&](double v) { b.put(v); });
-  });
+  encode_level<D>(sink, s, stats, 0);
   section(sink, "OPEN", [&](auto& b) { s.open.for_each_state([&](auto v) { b.put(v); }); });
+}
+
+/// A refined run's levels 1…: each level's sections, and the ids their next daughters take.
+template <int D, class Sink>
+void encode_finer(Sink& sink, const CheckpointLevels<D>& finer) {
+  if (finer.states.empty()) return;
+  section(sink, "APRI", [&](auto& b) {
+    b.put(static_cast<std::uint64_t>(finer.states.size()));
+    for (const auto id : finer.next_id) b.put(id);
+  });
+  for (std::size_t k = 0; k < finer.states.size(); ++k)
+    encode_level<D>(sink, *finer.states[k], finer.stats[k], static_cast<int>(k) + 1);
 }
 
 /// The header: magic, format version, dimension, payload size and checksum.
@@ -282,28 +305,97 @@ void rotate_and_write(const std::filesystem::path& dir, const std::function<void
 
 template <int D>
 std::string encode_checkpoint(const State<D>& s, const StepStats& stats, const RunCursor& cursor,
-                              const std::string& case_toml) {
+                              const std::string& case_toml, const CheckpointLevels<D>* finer) {
+  const CheckpointLevels<D> none;
+  const auto& more = finer ? *finer : none;
   HashSink payload;
   encode_payload<D>(payload, s, stats, cursor, case_toml);
+  encode_finer<D>(payload, more);
   std::string out;
   out.reserve(header_size + payload.size);
   StringSink sink{out};
   encode_header<D>(sink, payload);
   encode_payload<D>(sink, s, stats, cursor, case_toml);
+  encode_finer<D>(sink, more);
   return out;
 }
 
 template <int D>
 void write_checkpoint(const std::filesystem::path& dir, const State<D>& s, const StepStats& stats,
-                      const RunCursor& cursor, const std::string& case_toml) {
+                      const RunCursor& cursor, const std::string& case_toml, const CheckpointLevels<D>* finer) {
+  const CheckpointLevels<D> none;
+  const auto& more = finer ? *finer : none;
   HashSink payload;
   encode_payload<D>(payload, s, stats, cursor, case_toml);
+  encode_finer<D>(payload, more);
   rotate_and_write(dir, [&](std::ostream& os) {
     StreamSink sink{os};
     encode_header<D>(sink, payload);
     encode_payload<D>(sink, s, stats, cursor, case_toml);
+    encode_finer<D>(sink, more);
   });
 }
+
+namespace {
+/// A level's sections into s (level 0: the tags of an unrefined run).
+template <int D>
+void decode_level(const CheckpointFile& f, State<D>& s, StepStats& stats, int level) {
+  auto tag = [level](std::string_view t) { return level_tag(t, level); };
+  {
+    Reader r(f.section(tag("STAT")), f.source() + " " + tag("STAT"));
+    stats.singular_L = r.get<std::uint64_t>();
+    stats.surface.surface = r.get<std::uint64_t>();
+    stats.surface.region = r.get<std::uint64_t>();
+    stats.shift.max_shift = r.get<double>();
+    stats.shift.mean_shift = r.get<double>();
+    stats.shift.capped = r.get<std::uint64_t>();
+    r.done();
+  }
+  const std::size_t n_ghosts = s.ghosts.size();
+  {
+    Reader r(f.section(tag("FLUI")), f.source() + " " + tag("FLUI"));
+    s.fluid.spacing = r.get<double>();
+    get_arrays(r, s.fluid, "the fluid");
+    r.done();
+  }
+  {
+    Reader r(f.section(tag("GHOS")), f.source() + " " + tag("GHOS"));
+    s.ghosts.volume = r.get<double>();
+    get_arrays(r, s.ghosts, "the ghosts");
+    r.done();
+  }
+  if (s.ghosts.size() != n_ghosts)
+    throw CheckpointError(fmt::format("{}: {} ghosts, the case builds {}", f.source(), s.ghosts.size(), n_ghosts));
+  bool consistent = true;
+  s.fluid.for_each_array([&](auto& a) { consistent = consistent && (a.empty() || a.size() == s.fluid.size()); });
+  s.ghosts.for_each_array([&](auto& a) { consistent = consistent && (a.empty() || a.size() == n_ghosts); });
+  {
+    Reader r(f.section(tag("GRID")), f.source() + " " + tag("GRID"));
+    r.array(s.fluid_grid.built_pos, "the grid positions");
+    r.done();
+  }
+  if (f.has(tag("GGRD"))) {
+    Reader r(f.section(tag("GGRD")), f.source() + " " + tag("GGRD"));
+    r.array(s.ghost_grid.built_pos, "the ghost grid positions");
+    r.done();
+  } else {  // older checkpoints: the ghosts' present positions
+    s.ghost_grid.built_pos = s.ghosts.pos;
+  }
+  if (!consistent || s.fluid_grid.built_pos.size() != s.fluid.size() || s.ghost_grid.built_pos.size() != n_ghosts)
+    throw CheckpointError(fmt::format("{}: arrays of different lengths", f.source()));
+  if (f.has(tag("BODY"))) {
+    Reader r(f.section(tag("BODY")), f.source() + " " + tag("BODY"));
+    const auto n = r.get<std::uint64_t>();
+    if (n != s.bodies.size())
+      throw CheckpointError(fmt::format("{}: {} bodies, the case has {}", f.source(), n, s.bodies.size()));
+    for (auto& body : s.bodies) body.for_each_state([&](double& v) { v = r.get<double>(); });
+    r.done();
+  } else if (!s.bodies.empty()) {
+    throw CheckpointError(fmt::format("{}: no BODY section, the case has {} bodies", f.source(), s.bodies.size()));
+  }
+}
+
+}  // namespace
 
 template <int D>
 void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, RunCursor& cursor) {
@@ -324,62 +416,36 @@ void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, R
     cursor.frame = r.get<std::int64_t>();
     r.done();
   }
-  {
-    Reader r(f.section("STAT"), f.source() + " STAT");
-    stats.singular_L = r.get<std::uint64_t>();
-    stats.surface.surface = r.get<std::uint64_t>();
-    stats.surface.region = r.get<std::uint64_t>();
-    stats.shift.max_shift = r.get<double>();
-    stats.shift.mean_shift = r.get<double>();
-    stats.shift.capped = r.get<std::uint64_t>();
-    r.done();
-  }
-  const std::size_t n_ghosts = s.ghosts.size();
-  {
-    Reader r(f.section("FLUI"), f.source() + " FLUI");
-    s.fluid.spacing = r.get<double>();
-    get_arrays(r, s.fluid, "the fluid");
-    r.done();
-  }
-  {
-    Reader r(f.section("GHOS"), f.source() + " GHOS");
-    s.ghosts.volume = r.get<double>();
-    get_arrays(r, s.ghosts, "the ghosts");
-    r.done();
-  }
-  if (s.ghosts.size() != n_ghosts)
-    throw CheckpointError(fmt::format("{}: {} ghosts, the case builds {}", f.source(), s.ghosts.size(), n_ghosts));
-  bool consistent = true;
-  s.fluid.for_each_array([&](auto& a) { consistent = consistent && (a.empty() || a.size() == s.fluid.size()); });
-  s.ghosts.for_each_array([&](auto& a) { consistent = consistent && (a.empty() || a.size() == n_ghosts); });
-  {
-    Reader r(f.section("GRID"), f.source() + " GRID");
-    r.array(s.fluid_grid.built_pos, "the grid positions");
-    r.done();
-  }
-  if (f.has("GGRD")) {
-    Reader r(f.section("GGRD"), f.source() + " GGRD");
-    r.array(s.ghost_grid.built_pos, "the ghost grid positions");
-    r.done();
-  } else {  // older checkpoints: the ghosts' present positions
-    s.ghost_grid.built_pos = s.ghosts.pos;
-  }
-  if (!consistent || s.fluid_grid.built_pos.size() != s.fluid.size() || s.ghost_grid.built_pos.size() != n_ghosts)
-    throw CheckpointError(fmt::format("{}: arrays of different lengths", f.source()));
-  if (f.has("BODY")) {
-    Reader r(f.section("BODY"), f.source() + " BODY");
-    const auto n = r.get<std::uint64_t>();
-    if (n != s.bodies.size())
-      throw CheckpointError(fmt::format("{}: {} bodies, the case has {}", f.source(), n, s.bodies.size()));
-    for (auto& body : s.bodies) body.for_each_state([&](double& v) { v = r.get<double>(); });
-    r.done();
-  } else if (!s.bodies.empty()) {
-    throw CheckpointError(fmt::format("{}: no BODY section, the case has {} bodies", f.source(), s.bodies.size()));
-  }
+  decode_level<D>(f, s, stats, 0);
   if (f.has("OPEN")) {
     Reader r(f.section("OPEN"), f.source() + " OPEN");
     s.open.for_each_state([&](auto& v) { v = r.get<std::remove_reference_t<decltype(v)>>(); });
     r.done();
+  }
+}
+
+template <int D>
+void decode_finer_levels(const CheckpointFile& f, RestoredLevels<D>& finer) {
+  const std::size_t n = finer.states.size();
+  if (!f.has("APRI")) {
+    if (n > 0)
+      throw CheckpointError(fmt::format("{}: an unrefined run's checkpoint, the case has {} refinement levels",
+                                        f.source(), n + 1));
+    return;
+  }
+  {
+    Reader r(f.section("APRI"), f.source() + " APRI");
+    const auto levels = r.get<std::uint64_t>();
+    if (levels != n)
+      throw CheckpointError(fmt::format("{}: {} refinement levels, the case has {}", f.source(), levels + 1, n + 1));
+    finer.next_id.resize(n);
+    for (auto& id : finer.next_id) id = r.get<std::int64_t>();
+    r.done();
+  }
+  finer.stats.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    auto& s = *finer.states[k];
+    decode_level<D>(f, s, finer.stats[k], static_cast<int>(k) + 1);
   }
 }
 
@@ -440,12 +506,16 @@ bool change_is_safe(const std::string& key) {
   return false;
 }
 
-template std::string encode_checkpoint<2>(const State<2>&, const StepStats&, const RunCursor&, const std::string&);
+template std::string encode_checkpoint<2>(const State<2>&, const StepStats&, const RunCursor&, const std::string&,
+                                          const CheckpointLevels<2>*);
 template void write_checkpoint<2>(const std::filesystem::path&, const State<2>&, const StepStats&, const RunCursor&,
-                                  const std::string&);
+                                  const std::string&, const CheckpointLevels<2>*);
 template void write_checkpoint<3>(const std::filesystem::path&, const State<3>&, const StepStats&, const RunCursor&,
-                                  const std::string&);
-template std::string encode_checkpoint<3>(const State<3>&, const StepStats&, const RunCursor&, const std::string&);
+                                  const std::string&, const CheckpointLevels<3>*);
+template std::string encode_checkpoint<3>(const State<3>&, const StepStats&, const RunCursor&, const std::string&,
+                                          const CheckpointLevels<3>*);
+template void decode_finer_levels<2>(const CheckpointFile&, RestoredLevels<2>&);
+template void decode_finer_levels<3>(const CheckpointFile&, RestoredLevels<3>&);
 template void decode_checkpoint<2>(const CheckpointFile&, State<2>&, StepStats&, RunCursor&);
 template void decode_checkpoint<3>(const CheckpointFile&, State<3>&, StepStats&, RunCursor&);
 

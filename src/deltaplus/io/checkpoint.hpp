@@ -43,7 +43,8 @@
 namespace dp {
 
 inline constexpr std::uint32_t checkpoint_format_version =
-    4;  // 2: particle kinds, open boundary; 3: no RK4 scratch, shift_normal; 4: ghost face normals
+    5;  // 2: particle kinds, open boundary; 3: no RK4 scratch, shift_normal; 4: ghost face normals;
+        // 5: refinement (passive, split)
 inline constexpr char checkpoint_file_name[] = "checkpoint.bin";
 inline constexpr char checkpoint_prev_name[] = "checkpoint.prev.bin";
 
@@ -89,10 +90,26 @@ class CheckpointFile {
   std::map<std::string, std::pair<std::size_t, std::size_t>, std::less<>> sections_;  ///< offset, size
 };
 
-/// The bytes of a checkpoint of `s`.
+/// The finer levels of a refined run (time/levels.hpp), level 1 first: their states, step
+/// statistics and the ids their next daughters take (sections "FL01", …, and "APRI").
+template <int D>
+struct CheckpointLevels {
+  std::vector<const State<D>*> states;
+  std::vector<StepStats> stats;
+  std::vector<std::int64_t> next_id;
+};
+/// The same to load into: states built from the same case.
+template <int D>
+struct RestoredLevels {
+  std::vector<State<D>*> states;
+  std::vector<StepStats> stats;
+  std::vector<std::int64_t> next_id;
+};
+
+/// The bytes of a checkpoint of `s` (level 0) and the finer levels of a refined run.
 template <int D>
 std::string encode_checkpoint(const State<D>& s, const StepStats& stats, const RunCursor& cursor,
-                              const std::string& case_toml);
+                              const std::string& case_toml, const CheckpointLevels<D>* finer = nullptr);
 
 /// Load a checkpoint into `s`, a State built from the same case (its particle counts and
 /// array layout must match; throws CheckpointError naming what differs).
@@ -103,7 +120,13 @@ void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, R
 /// built in memory), with the rotation of write_checkpoint_file.
 template <int D>
 void write_checkpoint(const std::filesystem::path& dir, const State<D>& s, const StepStats& stats,
-                      const RunCursor& cursor, const std::string& case_toml);
+                      const RunCursor& cursor, const std::string& case_toml,
+                      const CheckpointLevels<D>* finer = nullptr);
+
+/// The finer levels of a refined run from a checkpoint (after decode_checkpoint of level 0);
+/// throws CheckpointError when the checkpoint has another number of levels.
+template <int D>
+void decode_finer_levels(const CheckpointFile& f, RestoredLevels<D>& finer);
 
 /// Write `bytes` as DIR/checkpoint.bin through write_file_atomic, keeping the one it
 /// replaces as DIR/checkpoint.prev.bin (a hard link made before the new file is complete,

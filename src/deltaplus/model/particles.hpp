@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "deltaplus/core/vec.hpp"
@@ -36,6 +37,12 @@ enum class ParticleKind : std::uint8_t {
 /// Whether particle i of a fluid set with these kinds is an open-boundary buffer particle
 /// (inlet or outlet); an empty kind array: all fluid.
 inline bool is_buffer(std::span<const std::uint8_t> kind, std::size_t i) { return !kind.empty() && kind[i] != 0; }
+
+/// Whether particle i of a fluid set with this passive array is passive (refinement); empty:
+/// none is.
+inline bool is_passive(std::span<const std::uint8_t> passive, std::size_t i) {
+  return !passive.empty() && passive[i] != 0;
+}
 
 /// for_each_array(f), mutable and const, and resize(n) of a set of per-particle arrays, from the
 /// set's static each_array(set, f) that lists them.
@@ -78,8 +85,15 @@ struct FluidParticles : ArraySet<FluidParticles<D>> {
   VecField<D> shift;                  ///< shifting: the last shift δr̂ applied
   VecField<D> shift_normal;           ///< shifting: the λ-gradient normal it projected on (0 where none)
   std::vector<std::uint8_t> kind;     ///< the open boundaries: ParticleKind (empty: all fluid)
+  /// Adaptive particle refinement (refinement/apr.hpp; empty in an unrefined run): 1 for a
+  /// passive particle — a neighbour like any other, its velocity and density interpolated from
+  /// the active particles of the next level, moved with that velocity, never shifted — written
+  /// by update_activity; and 1 for a particle whose daughters are on the next finer level
+  /// (refine_levels).
+  std::vector<std::uint8_t> passive, split;
 
   [[nodiscard]] bool is_buffer(std::size_t i) const { return dp::is_buffer(kind, i); }
+  [[nodiscard]] bool is_passive(std::size_t i) const { return !passive.empty() && passive[i] != 0; }
   [[nodiscard]] std::size_t size() const { return pos.size(); }
 
   /// Every array, in a fixed order (ArraySet).
@@ -100,6 +114,8 @@ struct FluidParticles : ArraySet<FluidParticles<D>> {
     f(s.shift);
     f(s.shift_normal);
     f(s.kind);
+    f(s.passive);
+    f(s.split);
   }
 };
 
@@ -158,6 +174,26 @@ void gather(Set& set, std::size_t n, const std::vector<std::uint32_t>& source) {
     a.resize(source.size());
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < source.size(); ++k) a[k] = tmp[source[k]];
+  });
+}
+
+/// Append the particles of `more` to `set` (the levels of a refined run written as one point
+/// set). An array in use in only one of them is padded with default values.
+template <class Set>
+void append(Set& set, const Set& more) {
+  std::vector<const void*> arrays;
+  more.for_each_array([&](const auto& a) { arrays.push_back(&a); });
+  const std::size_t n = set.size(), m = more.size();
+  std::size_t k = 0;
+  set.for_each_array([&](auto& a) {
+    using A = std::decay_t<decltype(a)>;
+    const A& b = *static_cast<const A*>(arrays[k++]);
+    if (a.empty() && b.empty()) return;
+    a.resize(n);
+    if (b.size() == m)
+      a.insert(a.end(), b.begin(), b.end());
+    else
+      a.resize(n + m);
   });
 }
 

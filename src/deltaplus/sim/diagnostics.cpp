@@ -18,14 +18,18 @@ Diagnostics<D> compute_diagnostics(const State<D>& s) {
   const std::size_t n = f.size();
   const double rho0 = s.params.rho0;
   Diagnostics<D> d;
-  d.kinetic_energy = deterministic_sum(n, [&](std::size_t i) { return 0.5 * f.mass[i] * f.vel[i].squaredNorm(); });
-  d.potential_energy = deterministic_sum(n, [&](std::size_t i) { return -f.mass[i] * s.params.gravity.dot(f.pos[i]); });
-  d.total_mass = deterministic_sum(n, [&](std::size_t i) { return f.mass[i]; });
-  d.fluid_volume = deterministic_sum(n, [&](std::size_t i) { return f.mass[i] / f.rho[i]; });
-  d.max_speed = parallel_max(n, [&](std::size_t i) { return f.vel[i].norm(); });
-  d.max_density_error = parallel_max(n, [&](std::size_t i) { return std::abs(f.rho[i] - rho0) / rho0; });
+  // Over the active particles (a refined run's passive ones are counted on another level).
+  const auto on = [&f](std::size_t i) { return f.is_passive(i) ? 0.0 : 1.0; };
+  d.kinetic_energy =
+      deterministic_sum(n, [&](std::size_t i) { return on(i) * 0.5 * f.mass[i] * f.vel[i].squaredNorm(); });
+  d.potential_energy =
+      deterministic_sum(n, [&](std::size_t i) { return -on(i) * f.mass[i] * s.params.gravity.dot(f.pos[i]); });
+  d.total_mass = deterministic_sum(n, [&](std::size_t i) { return on(i) * f.mass[i]; });
+  d.fluid_volume = deterministic_sum(n, [&](std::size_t i) { return on(i) * f.mass[i] / f.rho[i]; });
+  d.max_speed = parallel_max(n, [&](std::size_t i) { return on(i) * f.vel[i].norm(); });
+  d.max_density_error = parallel_max(n, [&](std::size_t i) { return on(i) * std::abs(f.rho[i] - rho0) / rho0; });
   for (int k = 0; k < D; ++k)
-    d.momentum[k] = deterministic_sum(n, [&](std::size_t i) { return f.mass[i] * f.vel[i][k]; });
+    d.momentum[k] = deterministic_sum(n, [&](std::size_t i) { return on(i) * f.mass[i] * f.vel[i][k]; });
   return d;
 }
 

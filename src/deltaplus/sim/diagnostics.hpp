@@ -1,5 +1,6 @@
 #pragma once
 // Whole-run quantities (energies, mass, momentum, extremes) and point probes.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,21 @@ struct Diagnostics {
   double max_speed = 0.0;
   double max_density_error = 0.0;  ///< max |ρ − ρ0|/ρ0
   Vec<D> momentum = Vec<D>::Zero();
+
+  /// Another level's (a refined run: each level's sums are over its active particles).
+  void add(const Diagnostics& o) {
+    kinetic_energy += o.kinetic_energy;
+    potential_energy += o.potential_energy;
+    total_mass += o.total_mass;
+    fluid_volume += o.fluid_volume;
+    max_speed = std::max(max_speed, o.max_speed);
+    max_density_error = std::max(max_density_error, o.max_density_error);
+    momentum += o.momentum;
+  }
 };
 
-/// Deterministic (thread-count independent) reductions over the fluid.
+/// Deterministic (thread-count independent) reductions over the fluid (its active particles:
+/// a refined run's passive particles stand for fluid another level holds).
 template <int D>
 Diagnostics<D> compute_diagnostics(const State<D>& s);
 

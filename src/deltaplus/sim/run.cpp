@@ -59,8 +59,9 @@ std::vector<const char*> body_columns() {
 template <int D>
 class RunOutput {
  public:
-  RunOutput(const Case& c, fs::path dir, const State<D>& s, const RunCursor* resume)
+  RunOutput(const Case& c, fs::path dir, const Simulation<D>& sim, const RunCursor* resume)
       : case_(c), dir_(std::move(dir)), pvd_(dir_ / "particles.pvd") {
+    const auto& s = sim.body_state();  // its time is every level's
     const bool resuming = resume != nullptr;
     std::vector<std::string> cols = {"time",       "step",         "dt",        "kinetic_energy",   "potential_energy",
                                      "total_mass", "fluid_volume", "max_speed", "max_density_error"};
@@ -99,15 +100,43 @@ class RunOutput {
     const auto& s = sim.state();
     if (case_.output.vtk) {
       const std::string name = fmt::format("particles_{:06d}.vtp", frame_);
+      const auto& levels = sim.levels();
+      auto level_vorticity = [](const State<D>& l) {
+        return vorticity<D>(l.params.kernel, l.fluid_grid, l.fluid.pos, l.fluid.vel, l.fluid.vol);
+      };
       std::vector<VtkArray> extra;
-      extra.push_back(
-          {"vorticity", 1, vorticity<D>(s.params.kernel, s.fluid_grid, s.fluid.pos, s.fluid.vel, s.fluid.vol)});
-      write_particles_vtp<D>(dir_ / name, s.fluid, case_.output.ghosts ? &s.ghosts : nullptr, s.time, extra);
+      if (levels.count() == 1) {
+        extra.push_back({"vorticity", 1, level_vorticity(s)});
+        write_particles_vtp<D>(dir_ / name, s.fluid, case_.output.ghosts ? &s.ghosts : nullptr, s.time, extra);
+      } else {  // every level in one point set, with its level, h, mass and passive state
+        FluidParticles<D> fluid = s.fluid;
+        GhostParticles<D> ghosts = s.ghosts;
+        std::vector<double> vort = level_vorticity(s), h(s.fluid.size(), s.params.h), mass = s.fluid.mass;
+        std::vector<std::uint8_t> level(s.fluid.size(), 0), passive = s.fluid.passive;
+        for (int k = 1; k < levels.count(); ++k) {
+          const auto& l = levels.level(k);
+          append(fluid, l.fluid);
+          append(ghosts, l.ghosts);
+          const auto w = level_vorticity(l);
+          vort.insert(vort.end(), w.begin(), w.end());
+          h.insert(h.end(), l.fluid.size(), l.params.h);
+          mass.insert(mass.end(), l.fluid.mass.begin(), l.fluid.mass.end());
+          level.insert(level.end(), l.fluid.size(), static_cast<std::uint8_t>(k));
+          passive.insert(passive.end(), l.fluid.passive.begin(), l.fluid.passive.end());
+        }
+        extra.push_back({"vorticity", 1, std::move(vort)});
+        extra.push_back({"level", 1, std::move(level)});
+        extra.push_back({"h", 1, std::move(h)});
+        extra.push_back({"mass", 1, std::move(mass)});
+        extra.push_back({"passive", 1, std::move(passive)});
+        write_particles_vtp<D>(dir_ / name, fluid, case_.output.ghosts ? &ghosts : nullptr, s.time, extra);
+      }
       pvd_.add(s.time, name);
     }
     ++frame_;
     last_frame_time_ = s.time;
-    const auto d = compute_diagnostics(s);
+    auto d = compute_diagnostics(s);
+    for (int k = 1; k < sim.levels().count(); ++k) d.add(compute_diagnostics(sim.levels().level(k)));
     const auto& st = sim.integrator().stats();
     std::vector<double> row = {s.time,
                                static_cast<double>(s.step),
@@ -124,8 +153,8 @@ class RunOutput {
     row.push_back(st.shift.mean_shift);
     row.push_back(static_cast<double>(st.shift.capped));
     row.push_back(static_cast<double>(st.singular_L));
-    if (!s.bodies.empty()) {
-      const Leaks leaks = fluid_inside_bodies(s);
+    if (const auto& bs = sim.body_state(); !bs.bodies.empty()) {
+      const Leaks leaks = fluid_inside_bodies(bs);
       row.push_back(static_cast<double>(leaks.inside));
       row.push_back(leaks.deepest);
     }
@@ -133,11 +162,13 @@ class RunOutput {
   }
 
   /// probes.csv and bodies.csv, at the probe rate.
-  void write_probes(const State<D>& s) {
+  void write_probes(const Simulation<D>& sim) {
+    const auto& s = sim.state();
     if (bodies_) {
       std::vector<double> row = {s.time};
-      for (std::size_t k = 0; k < s.bodies.size(); ++k) {
-        const auto& b = s.bodies[k];
+      const auto& bodies = sim.body_state().bodies;
+      for (std::size_t k = 0; k < bodies.size(); ++k) {
+        const auto& b = bodies[k];
         const auto& l = b.step_loads;  // the last step's mean: cycle means add up to impulses
         const Vec<D> F = l.force();
         const std::array<double, 6> forces = {F[0], F[1], l.pressure[0], l.pressure[1], l.viscous[0], l.viscous[1]};
@@ -380,6 +411,28 @@ std::string particle_summary(const State<D>& s) {
   return fmt::format("  fluid particles {:>9}\n  ghost particles {:>9}{}", s.fluid.size(), s.ghosts.size(), walls);
 }
 
+/// The levels of a refined run: particles per level and what they cost against a uniform run at
+/// the finest spacing (every level steps at the finest level's Δt).
+template <int D>
+std::string refinement_summary(const Levels<D>& levels) {
+  if (levels.count() == 1) return {};
+  std::string text = "  refinement (one Δt for every level):";
+  const int L = levels.count() - 1;
+  double particles = 0.0, uniform = 0.0;
+  for (int k = 0; k <= L; ++k) {
+    const auto& l = levels.level(k);
+    const auto& n = levels.stats().counts[static_cast<std::size_t>(k)];
+    text += fmt::format("\n    level {}: dx = {:.4g}, h = {:.4g}, {:>9} particles ({} active, {} passive)", k,
+                        l.fluid.spacing, l.params.h, l.fluid.size(), n.active, n.from_coarser + n.from_finer);
+    particles += static_cast<double>(l.fluid.size());
+    uniform += static_cast<double>(n.active) * std::pow(2.0, D * (L - k));
+  }
+  text += fmt::format(
+      "\n    {:.4g} particles per step; a uniform run at dx = {:.4g} would have about {:.4g} ({:.3g} times as many)",
+      particles, levels.level(L).fluid.spacing, uniform, uniform / std::max(particles, 1.0));
+  return text;
+}
+
 template <int D>
 int run_case_d(const Case& c, const RunOptions& opts) {
   set_threads(opts.threads);
@@ -401,6 +454,23 @@ int run_case_d(const Case& c, const RunOptions& opts) {
       throw CaseErrors({{"--resume", 0, "", e.what()}});
     }
     sim.integrator().restore(s, stats);
+    auto& levels = sim.levels();
+    RestoredLevels<D> finer;
+    for (int k = 1; k < levels.count(); ++k) finer.states.push_back(&levels.level(k));
+    try {
+      decode_finer_levels(*checkpoint, finer);
+    } catch (const CheckpointError& e) {
+      throw CaseErrors({{"--resume", 0, "", e.what()}});
+    }
+    for (int k = 1; k < levels.count(); ++k) {
+      auto& l = levels.level(k);
+      l.time = s.time;
+      l.dt = s.dt;
+      l.step = s.step;
+      l.dt_initial = s.dt_initial;
+      levels.integrator(k).restore(l, finer.stats[static_cast<std::size_t>(k - 1)]);
+    }
+    levels.resume(finer.next_id);
   }
   const fs::path dir = opts.out_dir;
   prepare_output_dir(dir, resume, static_cast<long>(cursor.frame));
@@ -414,6 +484,7 @@ int run_case_d(const Case& c, const RunOptions& opts) {
   say(fmt::format("deltaplus {} — case '{}' ({}D) from {}", DELTAPLUS_VERSION, c.info.name, D, c.file));
   if (checkpoint) say(fmt::format("  resumed from {} at t = {:.6g} s, step {}", checkpoint->source(), s.time, s.step));
   say(particle_summary(s));
+  if (const std::string r = refinement_summary(sim.levels()); !r.empty()) say(r);
   say(
       fmt::format("  dx = {:g}, h = {:g}, c0 = {:g}, rho0 = {:g}, nu = {:g}, alpha = {:g}, delta = {:g}, viscous term "
                   "{}, shifting = {}, TIC = {}",
@@ -423,11 +494,11 @@ int run_case_d(const Case& c, const RunOptions& opts) {
                   estimate_steps<D>(c, s.dt_initial), c.time.end, max_threads()));
   say(fmt::format("  output: {}", fs::absolute(dir).string()));
 
-  RunOutput<D> out(c, dir, s, checkpoint ? &cursor : nullptr);
+  RunOutput<D> out(c, dir, sim, checkpoint ? &cursor : nullptr);
   const double interval = output_interval(c);
   if (!checkpoint) {
     out.write_frame(sim);
-    out.write_probes(s);
+    out.write_probes(sim);
     cursor.next_output = interval;
     cursor.next_probe = c.time.probe_interval;
   }
@@ -441,7 +512,14 @@ int run_case_d(const Case& c, const RunOptions& opts) {
   auto save_checkpoint = [&] {
     ScopedTimer t(sim.integrator().timers(), Stage::output);
     cursor.frame = out.frames();
-    write_checkpoint(dir, s, sim.integrator().stats(), cursor, case_text);
+    const auto& levels = sim.levels();
+    CheckpointLevels<D> finer;
+    for (int k = 1; k < levels.count(); ++k) {
+      finer.states.push_back(&levels.level(k));
+      finer.stats.push_back(levels.integrator(k).stats());
+    }
+    finer.next_id = levels.next_ids();
+    write_checkpoint(dir, s, sim.integrator().stats(), cursor, case_text, &finer);
     last_save_step = s.step;
     last_save_wall = std::chrono::steady_clock::now();
   };
@@ -477,7 +555,7 @@ int run_case_d(const Case& c, const RunOptions& opts) {
       break;
     }
     if (s.time >= cursor.next_probe - 1e-12 || s.time >= c.time.end - 1e-12) {  // the end time too
-      out.write_probes(s);
+      out.write_probes(sim);
       cursor.next_probe = s.time + c.time.probe_interval;
     }
     if (s.time >= cursor.next_output - 1e-12 || s.time >= c.time.end - 1e-12) {
@@ -539,7 +617,8 @@ CheckReport check_case_d(const Case& c) {
   r.text = fmt::format(
       "case '{}' ({}D) from {}: OK\n{}\n  dx = {:g}, h = {:g} (h/dx = {:g}), kernel support 2h = {:g}\n"
       "  initial dt = {:.4g} s (CFL {:g}), about {} steps to t = {:g} s, {} outputs",
-      c.info.name, D, c.file, particle_summary(s), c.resolution.dx, r.h, c.resolution.h_over_dx, 2 * r.h, r.dt,
+      c.info.name, D, c.file, particle_summary(s) + (sim.levels().count() > 1 ? "\n" : "") +
+      refinement_summary(sim.levels()), c.resolution.dx, r.h, c.resolution.h_over_dx, 2 * r.h, r.dt,
       c.time.cfl, r.steps, c.time.end, static_cast<long>(std::ceil(c.time.end / output_interval(c))));
   return r;
 }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include "deltaplus/case/builder.hpp"
@@ -26,18 +27,26 @@ StepControl step_control(const Case& c) {
   return sc;
 }
 
+namespace {
 template <int D>
-Simulation<D>::Simulation(const Case& c) : case_(c), state_(build_state<D>(c)), integrator_(step_control(c)) {
-  integrator_.initialise(state_);
+Levels<D> make_levels(const Case& c) {
+  LevelSet<D> set = build_levels<D>(c);
+  return Levels<D>(std::move(set.states), std::move(set.refinement), step_control(c));
+}
+}  // namespace
+
+template <int D>
+Simulation<D>::Simulation(const Case& c) : case_(c), levels_(make_levels<D>(c)) {
+  levels_.initialise();
 }
 
 template <int D>
 std::string Simulation<D>::advance(double t_stop) {
-  auto& s = state_;
+  auto& s = levels_.level(0);
   if (!(t_stop > s.time))  // a negative or zero step would run the scheme backwards
     throw std::invalid_argument(
         fmt::format("advance: t_stop = {} s is not after the current time {} s", t_stop, s.time));
-  s.dt = integrator_.stable_dt(s);
+  s.dt = levels_.stable_dt();
   if (s.dt < case_.guard.min_dt_ratio * s.dt_initial)
     return fmt::format("the time step collapsed to {:.3g} s ({:.3g} of the initial {:.3g} s; guard.min_dt_ratio = {})",
                        s.dt, s.dt / s.dt_initial, s.dt_initial, case_.guard.min_dt_ratio);
@@ -47,19 +56,23 @@ std::string Simulation<D>::advance(double t_stop) {
     s.dt = remaining;
   else if (remaining < 2.0 * s.dt)
     s.dt = 0.5 * remaining;
+  levels_.set_dt(s.dt);
   const double t_before = s.time;
-  integrator_.step(s);
-  std::string problem = check_sanity(s, case_.guard.max_density_error);
-  if (!problem.empty()) {
-    integrator_.restart_step(s, t_before);
-    return fmt::format("unstable in the step from t = {:.6g} s (step {}): {}", t_before, s.step + 1, problem);
+  levels_.step();
+  for (int k = 0; k < levels_.count(); ++k) {
+    std::string problem = check_sanity(levels_.level(k), case_.guard.max_density_error);
+    if (problem.empty()) continue;
+    levels_.restart_step(t_before);
+    const std::string where = levels_.count() > 1 ? fmt::format(" (refinement level {})", k) : std::string();
+    return fmt::format("unstable in the step from t = {:.6g} s (step {}){}: {}", t_before, s.step + 1, where, problem);
   }
+  levels_.adapt();
   return {};
 }
 
 template <int D>
 void Simulation<D>::run_until(double t_end) {
-  while (state_.time < t_end - 1e-12) {
+  while (state().time < t_end - 1e-12) {
     const std::string problem = advance(t_end);
     if (!problem.empty()) throw std::runtime_error(problem);
   }

@@ -7,6 +7,7 @@
 #include "deltaplus/model/state.hpp"
 #include "deltaplus/sim/diagnostics.hpp"
 #include "deltaplus/time/integrator.hpp"
+#include "deltaplus/time/levels.hpp"
 
 namespace dp {
 
@@ -26,15 +27,21 @@ class Simulation {
   /// Advance to t_end; throws std::runtime_error if the run goes unstable.
   void run_until(double t_end);
 
-  [[nodiscard]] State<D>& state() { return state_; }
-  [[nodiscard]] const State<D>& state() const { return state_; }
-  [[nodiscard]] Integrator<D>& integrator() { return integrator_; }
+  /// Level 0: the whole run without refinement, the coarsest level with it.
+  [[nodiscard]] State<D>& state() { return levels_.level(0); }
+  [[nodiscard]] const State<D>& state() const { return levels_.level(0); }
+  [[nodiscard]] Integrator<D>& integrator() { return levels_.integrator(0); }
+  /// Every level of a refined run (time/levels.hpp); one without refinement.
+  [[nodiscard]] Levels<D>& levels() { return levels_; }
+  [[nodiscard]] const Levels<D>& levels() const { return levels_; }
+  /// The level that holds the bodies (level 0 without refinement).
+  [[nodiscard]] State<D>& body_state() { return levels_.body_state(); }
+  [[nodiscard]] const State<D>& body_state() const { return levels_.body_state(); }
   [[nodiscard]] const Case& config() const { return case_; }
 
  private:
   Case case_;
-  State<D> state_;
-  Integrator<D> integrator_;
+  Levels<D> levels_;
 };
 
 }  // namespace dp

@@ -171,6 +171,17 @@ void Integrator<D>::evaluate(State<D>& s, bool with_lambda) {
     ScopedTimer t(timers_, Stage::rates);
     fluid_rates(s, grad_rho_);
     open_boundary_rates<D>(s.open, s.time, s.fluid.kind, s.fluid.drho, s.fluid.acc);
+    // Passive particles of a refined run take their fields from the other level: no rates of
+    // their own (an incomplete support at the edge of their band would only limit Δt).
+    if (!s.fluid.passive.empty()) {
+      auto& f = s.fluid;
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < f.size(); ++i)
+        if (f.passive[i]) {
+          f.drho[i] = 0.0;
+          f.acc[i] = Vec<D>::Zero();
+        }
+    }
   }
   if (!s.bodies.empty()) {
     ScopedTimer t(timers_, Stage::bodies);
@@ -208,6 +219,19 @@ double Integrator<D>::stable_dt(const State<D>& s) const {
 
 template <int D>
 void Integrator<D>::step(State<D>& s) {
+  begin_step(s);
+  for (int stage = 0; stage < 4; ++stage) run_stage(s, stage);
+  end_stages(s);
+  surface_and_shift(s);
+}
+
+template <int D>
+bool Integrator<D>::lambda_in_last_stage(const State<D>& s) const {
+  return control_.detect_surface && (s.params.delta > 0.0 || control_.refined);
+}
+
+template <int D>
+void Integrator<D>::begin_step(State<D>& s) {
   auto& f = s.fluid;
   bool sort_now = s.step % control_.sort_every == 0;
   step_scratch_live_ = false;
@@ -230,41 +254,51 @@ void Integrator<D>::step(State<D>& s) {
     y.rho_sum.assign(n0, 0.0);
     step_scratch_live_ = true;
   }
-  const double dt = s.dt;
-  const double t0 = s.time;
+  step_t0_ = s.time;
   body_step_.resize(s.bodies.size());
   for (std::size_t k = 0; k < s.bodies.size(); ++k) body_step_[k] = body_step_start(s.bodies[k]);
+}
+
+template <int D>
+void Integrator<D>::run_stage(State<D>& s, int stage) {
+  auto& f = s.fluid;
+  auto& y = fluid_step_;
+  const double dt = s.dt;
+  const double t0 = step_t0_;
   // λ and the normals for the detection after the step come from the last stage's
   // density-gradient sweep (same pairs, one traversal less per step): they are those of the
   // stage-4 state, r0 + Δt k3, not of the completed step, r0 + Δt (k1 + 2k2 + 2k3 + k4)/6,
   // an O(Δt² a) difference in positions (docs/performance.md: what it changes).
-  const bool lambda_in_last_stage = control_.detect_surface && s.params.delta > 0.0;
-  for (int stage = 0; stage < 4; ++stage) {
-    s.time = t0 + rk4::c[stage] * dt;
-    evaluate(s,
-             lambda_in_last_stage && stage == 3);  // k_stage at the stage state (may re-sort: all arrays move together)
-    ScopedTimer t(timers_, Stage::integrate);
-    const std::size_t n = f.size();
+  s.time = t0 + rk4::c[stage] * dt;
+  evaluate(s, lambda_in_last_stage(s) && stage == 3);  // k_stage at the stage state (may re-sort: all arrays move together)
+  ScopedTimer t(timers_, Stage::integrate);
+  const std::size_t n = f.size();
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec<D> k_pos = f.vel[i];  // dr/dt = u, taken before u is updated
-      rk4::stage_update(stage, dt, y.vel_start[i], f.acc[i], y.vel_sum[i], f.vel[i]);
-      rk4::stage_update(stage, dt, y.rho_start[i], f.drho[i], y.rho_sum[i], f.rho[i]);
-      rk4::stage_update(stage, dt, y.pos_start[i], k_pos, y.pos_sum[i], f.pos[i]);
-    }
-    const double t_next = t0 + (stage < 3 ? rk4::c[stage + 1] : 1.0) * dt;
-    for (std::size_t k = 0; k < s.bodies.size(); ++k) body_stage_update(s.bodies[k], body_step_[k], stage, dt, t_next);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec<D> k_pos = f.vel[i];  // dr/dt = u, taken before u is updated
+    rk4::stage_update(stage, dt, y.vel_start[i], f.acc[i], y.vel_sum[i], f.vel[i]);
+    rk4::stage_update(stage, dt, y.rho_start[i], f.drho[i], y.rho_sum[i], f.rho[i]);
+    rk4::stage_update(stage, dt, y.pos_start[i], k_pos, y.pos_sum[i], f.pos[i]);
   }
-  s.time = t0 + dt;
+  const double t_next = t0 + (stage < 3 ? rk4::c[stage + 1] : 1.0) * dt;
+  for (std::size_t k = 0; k < s.bodies.size(); ++k) body_stage_update(s.bodies[k], body_step_[k], stage, dt, t_next);
+}
+
+template <int D>
+void Integrator<D>::end_stages(State<D>& s) {
+  auto& f = s.fluid;
+  s.time = step_t0_ + s.dt;
   ++s.step;
   place_body_ghosts(s);  // at the completed step's body state
-  {
-    ScopedTimer t(timers_, Stage::integrate);
+  ScopedTimer t(timers_, Stage::integrate);
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < f.size(); ++i) wrap_periodic(s.domain, f.pos[i]);
-    update_pressure(s);
-  }
+  for (std::size_t i = 0; i < f.size(); ++i) wrap_periodic(s.domain, f.pos[i]);
+  update_pressure(s);
+}
 
+template <int D>
+void Integrator<D>::surface_and_shift(State<D>& s) {
+  auto& f = s.fluid;
   // The pairs the detection and the shift see, at the completed step.
   const bool one_sided =
       std::any_of(s.bodies.begin(), s.bodies.end(), [](const auto& b) { return !b.silhouette.empty(); });
@@ -273,7 +307,7 @@ void Integrator<D>::step(State<D>& s) {
   if (control_.detect_surface) {
     ScopedTimer t(timers_, Stage::free_surface);
     stats_.surface =
-        lambda_in_last_stage ? classify_free_surface(s, control_.surface) : detect_free_surface(s, control_.surface);
+        lambda_in_last_stage(s) ? classify_free_surface(s, control_.surface) : detect_free_surface(s, control_.surface);
   }
   if (control_.shifting) {
     ScopedTimer t(timers_, Stage::shifting);
@@ -283,6 +317,12 @@ void Integrator<D>::step(State<D>& s) {
     for (std::size_t i = 0; i < f.size(); ++i) wrap_periodic(s.domain, f.pos[i]);
     if (control_.shift.density_update) update_pressure(s);  // p and V of the updated densities
   }
+}
+
+template <int D>
+void Integrator<D>::particles_changed(State<D>& s) {
+  step_scratch_live_ = false;  // the step can no longer be taken back: its scratch is of the old set
+  refresh_grids(s, true);
 }
 
 template class Integrator<2>;

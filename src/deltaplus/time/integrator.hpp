@@ -25,6 +25,9 @@ struct StepControl {
   SurfaceParams surface;
   ShiftParams shift;
   int sort_every = 20;  ///< re-sort particles by cell at least this often (steps)
+  /// A level of a refined run (refinement/apr.hpp): λ and the normals always come from the last
+  /// stage, so that the passive particles' can be interpolated before the classification.
+  bool refined = false;
 };
 
 /// The classical RK4 scheme's scratch for the fluid (core/rk4.hpp): the state at the start of
@@ -77,6 +80,19 @@ class Integrator {
   /// (stable_dt after initialise / the previous step).
   void step(State<D>& s);
 
+  /// The phases of step(), for a driver that steps several levels of a refined run in
+  /// lockstep and interpolates between them (time/levels.hpp): begin_step (open boundaries,
+  /// sort, the scratch), run_stage for stage = 0…3 (the rates at the stage state and the stage
+  /// update), end_stages (time, ghosts at the completed step, wrap, EOS), surface_and_shift.
+  void begin_step(State<D>& s);
+  void run_stage(State<D>& s, int stage);
+  void end_stages(State<D>& s);
+  void surface_and_shift(State<D>& s);
+
+  /// After particles were added to or removed from s.fluid between steps (refinement): the
+  /// last step can no longer be taken back; the grids and lists are rebuilt.
+  void particles_changed(State<D>& s);
+
   /// Δt = min(CFL h/(c0 + U_max), 0.25 sqrt(h/|a|_max), 0.125 h²/ν, dt_max) from the
   /// current velocities and the last evaluated accelerations.
   [[nodiscard]] double stable_dt(const State<D>& s) const;
@@ -113,7 +129,11 @@ class Integrator {
   /// The neighbour lists of every grid, from the fluid positions `fluid_pos` at the last sort.
   void build_lists(State<D>& s, const VecField<D>& fluid_pos);
 
+  /// Whether λ and the normals are computed in the last stage's density-gradient sweep.
+  [[nodiscard]] bool lambda_in_last_stage(const State<D>& s) const;
+
   StepControl control_;
+  double step_t0_ = 0.0;  ///< the time at which the step under way began
   VecField<D> grad_rho_;  ///< ⟨∇ρ⟩^L of the last evaluation (scratch of the density-gradient sweep)
   FluidStepScratch<D> fluid_step_;
   bool step_scratch_live_ = false;  ///< fluid_step_ holds the last step's start (its particles' order)

@@ -99,7 +99,7 @@ ShiftStats apply_shifting(State<D>& s, const ShiftParams& p, double u_max) {
   f.shift.resize(f.size());
   f.shift_normal.resize(f.size());
   return apply_shifting<D>({s.params, fluid_pairs(s), f.mass, f.vol, f.lambda, f.surface, f.normal, f.kind,
-                            s.ghosts.rho, s.ghosts.volume, s.dt, u_max},
+                            s.ghosts.rho, s.ghosts.volume, s.dt, u_max, f.passive},
                            p, {f.pos, f.rho, f.shift, f.shift_normal});
 }
 

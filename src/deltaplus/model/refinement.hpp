@@ -1,0 +1,68 @@
+#pragma once
+// Adaptive particle refinement (docs/theory.md, "Adaptive particle refinement"): the zones where
+// the particles are finer, and the widths of the bands around them. Plain data; the transfers
+// between levels are refinement/apr.hpp, the lockstep of the levels time/levels.hpp.
+//
+// The overlapping scheme of Barcarolo et al. (2014, J. Comput. Phys. 273:640) and Chiron et al.
+// (2018, J. Comput. Phys. 354:552): level k has spacing Δx_k = Δx_0/2^k and h_k = h_0/2^k, and
+// is a complete SPH system of its own. Its particles are active inside its zone Ω_k and
+// passive in a band outside it (their fields interpolated from level k−1) and inside Ω_{k+1}
+// (interpolated from level k+1). No pair mixes two levels.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "deltaplus/core/vec.hpp"
+#include "deltaplus/geometry/shapes.hpp"
+
+namespace dp {
+
+/// A refined zone: {x : signed distance from x to `shape` < grow}, in the world, or in the frame
+/// of body `body` (it moves with it).
+template <int D>
+struct RefinementZone {
+  std::string name;
+  int level = 1;  ///< the particles inside have spacing Δx_0 / 2^level
+  Shape<D> shape;
+  double grow = 0.0;  ///< the zone reaches this far beyond the shape's surface
+  int body = -1;      ///< ≥ 0: the shape is in this body's frame (index among the run's bodies)
+  bool bends = false;  ///< the shape is the body's own outline and bends with it (a swimming foil)
+};
+
+/// The codes of FluidParticles::passive.
+enum class Passive : std::uint8_t {
+  active = 0,
+  from_coarser = 1,  ///< outside its level's zone: fields from level k − 1, never shifted
+  from_finer = 2,    ///< inside the next level's zone: fields from level k + 1; shifted with its level
+};
+
+/// The bands around zone k (k ≥ 1), as signed distances φ_k outside it (φ_k < 0 inside).
+/// guard: the passive band a level-k particle inside Ω_k needs for a complete support (2h_k);
+/// a level-(k−1) particle with φ_k < split has daughters (2^D of them at the centres of its
+/// cell's quarters, at ±Δx_{k−1}/4); a level-k particle with φ_k ≥ remove is removed; a mother
+/// with φ_k ≥ unsplit is marked unsplit again (its daughters are gone).
+struct RefinementBands {
+  double guard = 0.0, split = 0.0, remove = 0.0, unsplit = 0.0;
+};
+
+/// The refinement of a run: its zones and the bands of every level k ≥ 1 (index k − 1).
+template <int D>
+struct Refinement {
+  std::vector<RefinementZone<D>> zones;
+  std::vector<RefinementBands> bands;
+  int body_level = 0;  ///< the level the bodies live on (the finest; 0 without refinement)
+  [[nodiscard]] int levels() const { return static_cast<int>(bands.size()) + 1; }
+  [[nodiscard]] bool enabled() const { return !bands.empty(); }
+};
+
+/// The bands of level k from the spacing Δx_{k−1} of the level around it and h_k.
+inline RefinementBands refinement_bands(double dx_coarse, double h_fine) {
+  RefinementBands b;
+  b.guard = 2.0 * h_fine;
+  b.split = b.guard + dx_coarse;  // daughters lie within √D Δx_{k−1}/4 < 0.45 Δx_{k−1} of their mother
+  b.remove = b.split + dx_coarse;
+  b.unsplit = b.remove + dx_coarse;
+  return b;
+}
+
+}  // namespace dp

@@ -1,0 +1,61 @@
+#pragma once
+// The transfers between two levels of the overlapping adaptive particle refinement
+// (model/refinement.hpp; docs/theory.md, "Adaptive particle refinement"): which particles are
+// passive, the split of mothers into daughters, the removal of daughters that left the band,
+// and the interpolation of the passive particles' fields from the other level.
+#include <cstddef>
+#include <cstdint>
+
+#include "deltaplus/core/kernel.hpp"
+#include "deltaplus/geometry/box.hpp"
+#include "deltaplus/model/particles.hpp"
+#include "deltaplus/model/refinement.hpp"
+#include "deltaplus/neighbors/cell_grid.hpp"
+#include "deltaplus/refinement/zones.hpp"
+
+namespace dp {
+
+/// How many particles of a level are active and passive (either kind).
+struct LevelCounts {
+  std::size_t active = 0, from_coarser = 0, from_finer = 0;
+};
+
+/// FluidParticles::passive of every particle of level k: from_coarser where φ_k ≥ 0 (own: the
+/// level's zones, null on level 0), from_finer where φ_{k+1} < 0 (finer: the next level's
+/// zones, null on the finest level), active elsewhere.
+template <int D>
+LevelCounts update_activity(FluidParticles<D>& f, const ZoneDistance<D>* own, const ZoneDistance<D>* finer);
+
+/// Split (Barcarolo et al. 2014): every particle of `coarse` not yet split with φ_k < split gets
+/// 2^D daughters in `fine`, at x ± Δx_{k−1}/4 on each axis (the centres of its cell's quarters —
+/// the sites of level k's lattice), each of mass m/2^D, with the mother's velocity, density and
+/// surface state, passive (from coarser); the mother is marked split and stays (it becomes
+/// passive once inside Ω_k). A split mother with φ_k ≥ unsplit is unmarked. New ids from
+/// next_id on. Returns the number of mothers split.
+template <int D>
+std::size_t split_mothers(FluidParticles<D>& coarse, FluidParticles<D>& fine, const ZoneDistance<D>& phi,
+                          const RefinementBands& bands, const Box<D>& domain, std::int64_t& next_id);
+
+/// Removes the particles of level k with φ_k ≥ remove (left the band). Returns how many.
+template <int D>
+std::size_t remove_beyond_band(FluidParticles<D>& fine, const ZoneDistance<D>& phi, const RefinementBands& bands);
+
+struct InterpolationStats {
+  std::size_t interpolated = 0;  ///< by the first-order (linear-exact) moving least squares
+  std::size_t shepard = 0;       ///< by the Shepard fallback (too few or one-sided sources)
+  std::size_t orphans = 0;       ///< no active source within the support: fields kept
+};
+
+/// The passive particles of `target` with code `code` take ρ and u from the active particles
+/// of `source` (over `source_grid`, with the source level's kernel): the first-order moving
+/// least squares φ(x) = a_0 of Σ_j V_j W_j (1, r_j)ᵀ(1, r_j) a = Σ_j V_j W_j (1, r_j)ᵀ φ_j,
+/// r_j = (x_j − x)/h, falling back to Shepard's Σ φ_j V_j W_j / Σ V_j W_j where the moment
+/// matrix is near singular (smallest eigenvalue below 10⁻³ of its Shepard sum). with_surface:
+/// λ and the normal too (Shepard; the normal renormalised), the detection's inputs of particles
+/// whose own support is cut by the edge of their band.
+template <int D>
+InterpolationStats interpolate_passive(FluidParticles<D>& target, Passive code, const FluidParticles<D>& source,
+                                       const CellGrid<D>& source_grid, const WendlandC2<D>& source_kernel,
+                                       bool with_surface);
+
+}  // namespace dp

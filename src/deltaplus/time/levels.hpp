@@ -1,0 +1,81 @@
+#pragma once
+// The levels of a refined run stepped in lockstep (docs/theory.md, "Adaptive particle
+// refinement"): one global Δt (the finest level's limits), each RK4 stage evaluated on every
+// level, then the passive particles' fields interpolated from the other level's active ones;
+// after the step the mothers are split, the daughters beyond their band removed and every
+// particle's active/passive state renewed (refinement/apr.hpp). Without refinement there is one
+// level and a step is exactly Integrator::step.
+#include <cstdint>
+#include <vector>
+
+#include "deltaplus/model/refinement.hpp"
+#include "deltaplus/model/state.hpp"
+#include "deltaplus/refinement/apr.hpp"
+#include "deltaplus/refinement/zones.hpp"
+#include "deltaplus/time/integrator.hpp"
+
+namespace dp {
+
+/// What the refinement did in the last step, and where the particles are.
+struct RefinementStats {
+  std::vector<LevelCounts> counts;  ///< per level, after the step
+  std::size_t splits = 0;           ///< mothers split in the last step
+  std::size_t removed = 0;          ///< daughters removed in the last step
+  InterpolationStats interpolation;  ///< the passive particles of the last stage, all levels
+};
+
+template <int D>
+class Levels {
+ public:
+  /// states[0] the coarsest level; the bodies on states[refinement.body_level].
+  Levels(std::vector<State<D>> states, Refinement<D> refinement, const StepControl& control);
+
+  /// Every level's initial rates, free surface and the passive particles' fields.
+  void initialise();
+
+  /// The smallest stable Δt of the levels (each Integrator::stable_dt).
+  [[nodiscard]] double stable_dt() const;
+  /// Δt of the next step, on every level.
+  void set_dt(double dt);
+
+  /// One RK4 step of every level, with the interpolation after each stage. The guard may
+  /// take it back (restart_step) before adapt() changes the particle sets.
+  void step();
+  /// Back to the start of the step that began at t_start, on every level.
+  void restart_step(double t_start);
+  /// After an accepted step: splits, removals, the active/passive state (refinement only).
+  void adapt();
+
+  /// The ids the next daughters of each level k ≥ 1 take (index k − 1): a checkpoint keeps them.
+  [[nodiscard]] std::vector<std::int64_t> next_ids() const { return {next_id_.begin() + 1, next_id_.end()}; }
+  /// After every level was loaded from a checkpoint and its integrator restored: the next ids
+  /// and the counts of the loaded particles.
+  void resume(const std::vector<std::int64_t>& next_ids);
+
+  [[nodiscard]] int count() const { return static_cast<int>(states_.size()); }
+  [[nodiscard]] State<D>& level(int k) { return states_[static_cast<std::size_t>(k)]; }
+  [[nodiscard]] const State<D>& level(int k) const { return states_[static_cast<std::size_t>(k)]; }
+  [[nodiscard]] Integrator<D>& integrator(int k) { return integrators_[static_cast<std::size_t>(k)]; }
+  [[nodiscard]] const Integrator<D>& integrator(int k) const { return integrators_[static_cast<std::size_t>(k)]; }
+  /// The level that holds the bodies (level 0 without refinement).
+  [[nodiscard]] State<D>& body_state() { return level(refinement_.body_level); }
+  [[nodiscard]] const State<D>& body_state() const { return level(refinement_.body_level); }
+  [[nodiscard]] const Refinement<D>& refinement() const { return refinement_; }
+  [[nodiscard]] const RefinementStats& stats() const { return stats_; }
+
+  /// Level k's zones (k ≥ 1) at the present state.
+  [[nodiscard]] ZoneDistance<D> zone_distance(int k) const;
+
+ private:
+  /// The passive particles' fields from the other levels' active particles.
+  void interpolate(bool with_surface);
+  void count_levels();
+
+  std::vector<State<D>> states_;
+  std::vector<Integrator<D>> integrators_;
+  Refinement<D> refinement_;
+  std::vector<std::int64_t> next_id_;
+  RefinementStats stats_;
+};
+
+}  // namespace dp
