@@ -7,8 +7,9 @@
 On a coarse dam break (tank walls, δ+ shifting, probes and a gauge):
   1. a run stopped at step 20 (--stop-at-step) and resumed equals the uninterrupted run bit
      for bit: every .vtp, particles.pvd, diagnostics.csv, probes.csv and checkpoint.bin (also
-     for the floating cylinder, and for the cylinder in a stream, whose open boundary creates
-     and removes particles);
+     for the floating cylinder, for the cylinder in a stream, whose open boundary creates
+     and removes particles, and for that cylinder in a refined zone: two levels, splits and
+     removals between the stop and the end);
   2. SIGINT mid-run: exit 4 with how to resume; --resume reaches the uninterrupted state;
   3. SIGKILL at random moments of a run writing every step leaves complete files only (each
      .vtp parses, the .pvd lists existing files, CSVs hold whole lines, the checkpoint
@@ -217,6 +218,17 @@ def test_resume_with_open_boundary(dp, tmp):
                            stop_at=10)
 
 
+def test_resume_with_refinement(dp, tmp):
+    """The cylinder in a stream with a refined zone around it: two levels, mothers split and
+    daughters removed between the stop and the end (the fine level's count changes; its ids
+    continue), the body on the fine level."""
+    resume_equals_straight(dp, tmp, "cylinder_re100",
+                           ["resolution.dx=0.2", "time.end=1.0", "time.output_interval=0.25", "open_boundary.ramp_time=0",
+                            "fluid.0.velocity=[1.0, 0.0]",
+                            'refinement=[{shape="circle", center=[0.0, 0.0], radius=2.0}]'],
+                           "refined cylinder in a stream", stop_at=25)
+
+
 def test_sigint(dp, tmp):
     end = ["time.end=0.6"]
     a, b = os.path.join(tmp, "sigint_straight"), os.path.join(tmp, "sigint")
@@ -342,6 +354,7 @@ def main():
         straight, stopped = test_resume_equals_straight(dp, tmp)
         test_resume_with_free_body(dp, tmp)
         test_resume_with_open_boundary(dp, tmp)
+        test_resume_with_refinement(dp, tmp)
         test_sigint(dp, tmp)
         test_sigkill(dp, tmp, dpio)
         test_changed_case(dp, tmp, straight, stopped)

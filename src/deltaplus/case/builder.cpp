@@ -955,6 +955,7 @@ LevelSet<D> build_levels(const Case& c) {
       for (std::size_t i = 0; i < f.size(); ++i) f.split[i] = next(f.pos[i]) < split ? 1 : 0;
     }
     update_activity<D>(f, k >= 1 ? &phi[static_cast<std::size_t>(k - 1)] : nullptr,
+                       k >= 1 ? ref.bands[static_cast<std::size_t>(k - 1)].guard : 0.0,
                        k < L ? &phi[static_cast<std::size_t>(k)] : nullptr);
     // Nested deeply enough: a level-k particle's sources on level k − 1 must be active there.
     if (k >= 2) {

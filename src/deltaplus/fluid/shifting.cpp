@@ -1,5 +1,7 @@
 #include "deltaplus/fluid/shifting.hpp"
 
+#include "deltaplus/model/refinement.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -38,9 +40,9 @@ ShiftStats apply_shifting(const ShiftIn<D>& in, const ShiftParams& p, const Shif
   std::size_t capped = 0;
 #pragma omp parallel for schedule(static) reduction(+ : capped)
   for (std::size_t i = 0; i < n; ++i) {
-    // Open-boundary buffers follow their own rules; passive particles of a refined run move
-    // with the velocity interpolated from the other level (refinement/apr.hpp).
-    if (is_buffer(in.kind, i) || is_passive(in.passive, i)) continue;
+    // Open-boundary buffers follow their own rules; a refined run's passive particles at the
+    // edge of their band (model/refinement.hpp) have a truncated support.
+    if (is_buffer(in.kind, i) || (!in.passive.empty() && in.passive[i] == static_cast<std::uint8_t>(Passive::band_edge))) continue;
     out.shift_normal[i] = Vec<D>::Zero();
     const double rhoi = rho[i];
     Vec<D> sum = Vec<D>::Zero();

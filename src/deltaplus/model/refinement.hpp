@@ -32,12 +32,18 @@ struct RefinementZone {
 /// The codes of FluidParticles::passive.
 enum class Passive : std::uint8_t {
   active = 0,
-  from_coarser = 1,  ///< outside its level's zone: fields from level k − 1, never shifted
-  from_finer = 2,    ///< inside the next level's zone: fields from level k + 1; shifted with its level
+  /// Outside its level's zone, within the guard band: fields from level k − 1; shifted with
+  /// its level (its own support is complete: the band reaches a support further).
+  from_coarser = 1,
+  from_finer = 2,  ///< inside the next level's zone: fields from level k + 1; shifted with its level
+  /// Beyond the guard band (the support of the band's particles): fields from level k − 1,
+  /// never shifted (its own support is cut by the band's edge).
+  band_edge = 3,
 };
 
 /// The bands around zone k (k ≥ 1), as signed distances φ_k outside it (φ_k < 0 inside).
-/// guard: the passive band a level-k particle inside Ω_k needs for a complete support (2h_k);
+/// guard: the passive band a level-k particle inside Ω_k needs for a complete support (2h_k),
+/// whose own particles are shifted and so need another support beyond it;
 /// a level-(k−1) particle with φ_k < split has daughters (2^D of them at the centres of its
 /// cell's quarters, at ±Δx_{k−1}/4); a level-k particle with φ_k ≥ remove is removed; a mother
 /// with φ_k ≥ unsplit is marked unsplit again (its daughters are gone).
@@ -59,7 +65,9 @@ struct Refinement {
 inline RefinementBands refinement_bands(double dx_coarse, double h_fine) {
   RefinementBands b;
   b.guard = 2.0 * h_fine;
-  b.split = b.guard + dx_coarse;  // daughters lie within √D Δx_{k−1}/4 < 0.45 Δx_{k−1} of their mother
+  // Daughters lie within √D Δx_{k−1}/4 < 0.45 Δx_{k−1} of their mother: the level's
+  // particles reach a support beyond the guard band.
+  b.split = 2.0 * b.guard + dx_coarse;
   b.remove = b.split + dx_coarse;
   b.unsplit = b.remove + dx_coarse;
   return b;

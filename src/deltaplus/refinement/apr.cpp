@@ -6,19 +6,21 @@
 namespace dp {
 
 template <int D>
-LevelCounts update_activity(FluidParticles<D>& f, const ZoneDistance<D>* own, const ZoneDistance<D>* finer) {
+LevelCounts update_activity(FluidParticles<D>& f, const ZoneDistance<D>* own, double guard,
+                            const ZoneDistance<D>* finer) {
   const std::size_t n = f.size();
   f.passive.resize(n);
   std::size_t from_coarser = 0, from_finer = 0;
 #pragma omp parallel for schedule(static) reduction(+ : from_coarser, from_finer)
   for (std::size_t i = 0; i < n; ++i) {
     auto code = Passive::active;
-    if (own != nullptr && (*own)(f.pos[i]) >= 0.0)
-      code = Passive::from_coarser;
+    const double d = own != nullptr ? (*own)(f.pos[i]) : -1.0;
+    if (d >= 0.0)
+      code = d < guard ? Passive::from_coarser : Passive::band_edge;
     else if (finer != nullptr && (*finer)(f.pos[i]) < 0.0)
       code = Passive::from_finer;
     f.passive[i] = static_cast<std::uint8_t>(code);
-    from_coarser += code == Passive::from_coarser;
+    from_coarser += code == Passive::from_coarser || code == Passive::band_edge;
     from_finer += code == Passive::from_finer;
   }
   return {n - from_coarser - from_finer, from_coarser, from_finer};
@@ -89,32 +91,50 @@ std::size_t remove_beyond_band(FluidParticles<D>& fine, const ZoneDistance<D>& p
   return n - keep.size();
 }
 
+namespace {
+/// The quadratic Taylor basis at r (scaled by h): 1, r_a, r_a r_b (a ≤ b).
 template <int D>
-InterpolationStats interpolate_passive(FluidParticles<D>& target, Passive code, const FluidParticles<D>& source,
+constexpr int quadratic_size = 1 + D + D * (D + 1) / 2;
+
+template <int D>
+Eigen::Vector<double, quadratic_size<D>> quadratic_basis(const Vec<D>& r) {
+  Eigen::Vector<double, quadratic_size<D>> c;
+  c[0] = 1.0;
+  int k = 1;
+  for (int a = 0; a < D; ++a) c[k++] = r[a];
+  for (int a = 0; a < D; ++a)
+    for (int b = a; b < D; ++b) c[k++] = r[a] * r[b];
+  return c;
+}
+}  // namespace
+
+template <int D>
+InterpolationStats interpolate_passive(FluidParticles<D>& target, bool from_finer, const FluidParticles<D>& source,
                                        const CellGrid<D>& source_grid, const WendlandC2<D>& source_kernel,
                                        bool with_surface) {
-  using Moments = Eigen::Matrix<double, D + 1, D + 1>;  // rows: the basis (1, r); columns: (ρ, u)
+  constexpr int M = quadratic_size<D>, M1 = D + 1;
+  using Moments = Eigen::Matrix<double, M, M>;
+  using Values = Eigen::Matrix<double, M, D + 1>;  // columns: ρ, u
   const std::size_t n = target.size();
-  const auto want = static_cast<std::uint8_t>(code);
   const double inv_h = 1.0 / source_kernel.h;
   std::size_t interpolated = 0, shepard = 0, orphans = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : interpolated, shepard, orphans)
   for (std::size_t i = 0; i < n; ++i) {
-    if (target.passive[i] != want) continue;
+    const auto code = static_cast<Passive>(target.passive[i]);
+    if (from_finer ? code != Passive::from_finer : code != Passive::from_coarser && code != Passive::band_edge) continue;
     const Vec<D> x = target.pos[i];
-    Moments A = Moments::Zero(), B = Moments::Zero();
+    Moments A = Moments::Zero();
+    Values B = Values::Zero();
     double lambda_sum = 0.0;
     Vec<D> normal_sum = Vec<D>::Zero();
     source_grid.for_each_neighbor(source.pos, x, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
       if (source.is_passive(j)) return;
       const double w = source_kernel.W(std::sqrt(r2)) * source.vol[j];
-      Eigen::Vector<double, D + 1> c;
-      c[0] = 1.0;
-      c.template tail<D>() = rij * inv_h;
+      const auto c = quadratic_basis<D>(Vec<D>(rij * inv_h));
       Eigen::Vector<double, D + 1> phi;
       phi[0] = source.rho[j];
       phi.template tail<D>() = source.vel[j];
-      A.noalias() += w * c * c.transpose();
+      A.template selfadjointView<Eigen::Lower>().rankUpdate(c, w);
       B.noalias() += w * c * phi.transpose();
       if (with_surface) {
         lambda_sum += w * source.lambda[j];
@@ -126,13 +146,23 @@ InterpolationStats interpolate_passive(FluidParticles<D>& target, Passive code, 
       ++orphans;
       continue;
     }
-    Eigen::Vector<double, D + 1> value = B.row(0).transpose() / sw;  // Shepard
-    const Eigen::SelfAdjointEigenSolver<Moments> eig(A / sw, Eigen::EigenvaluesOnly);
-    if (eig.eigenvalues()[0] > 1e-3) {
+    A = A.template selfadjointView<Eigen::Lower>();
+    // The quadratic fit where its moments are well conditioned, else the linear one, else
+    // Shepard (one-sided or sparse sources: a free surface, a wall, the edge of a level).
+    Eigen::Vector<double, D + 1> value = B.row(0).transpose() / sw;
+    const Eigen::SelfAdjointEigenSolver<Moments> eig2(A / sw, Eigen::EigenvaluesOnly);
+    if (eig2.eigenvalues()[0] > 1e-4) {
       value = A.ldlt().solve(B).row(0).transpose();
       ++interpolated;
     } else {
-      ++shepard;
+      const Eigen::Matrix<double, M1, M1> A1 = A.template topLeftCorner<M1, M1>();
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, M1, M1>> eig1(A1 / sw, Eigen::EigenvaluesOnly);
+      if (eig1.eigenvalues()[0] > 1e-3) {
+        value = A1.ldlt().solve(B.template topRows<M1>()).row(0).transpose();
+        ++interpolated;
+      } else {
+        ++shepard;
+      }
     }
     target.rho[i] = value[0];
     target.vel[i] = value.template tail<D>();
@@ -146,11 +176,12 @@ InterpolationStats interpolate_passive(FluidParticles<D>& target, Passive code, 
 }
 
 #define DELTAPLUS_INSTANTIATE(D)                                                                                    \
-  template LevelCounts update_activity<D>(FluidParticles<D>&, const ZoneDistance<D>*, const ZoneDistance<D>*);     \
+  template LevelCounts update_activity<D>(FluidParticles<D>&, const ZoneDistance<D>*, double,                     \
+                                          const ZoneDistance<D>*);                                                  \
   template std::size_t split_mothers<D>(FluidParticles<D>&, FluidParticles<D>&, const ZoneDistance<D>&,            \
                                         const RefinementBands&, const Box<D>&, std::int64_t&);                     \
   template std::size_t remove_beyond_band<D>(FluidParticles<D>&, const ZoneDistance<D>&, const RefinementBands&); \
-  template InterpolationStats interpolate_passive<D>(FluidParticles<D>&, Passive, const FluidParticles<D>&,       \
+  template InterpolationStats interpolate_passive<D>(FluidParticles<D>&, bool, const FluidParticles<D>&,          \
                                                      const CellGrid<D>&, const WendlandC2<D>&, bool);
 DELTAPLUS_INSTANTIATE(2)
 DELTAPLUS_INSTANTIATE(3)

@@ -15,16 +15,18 @@
 
 namespace dp {
 
-/// How many particles of a level are active and passive (either kind).
+/// How many particles of a level are active and passive (from the coarser level: in the guard
+/// band or beyond it; from the finer one).
 struct LevelCounts {
   std::size_t active = 0, from_coarser = 0, from_finer = 0;
 };
 
-/// FluidParticles::passive of every particle of level k: from_coarser where φ_k ≥ 0 (own: the
-/// level's zones, null on level 0), from_finer where φ_{k+1} < 0 (finer: the next level's
-/// zones, null on the finest level), active elsewhere.
+/// FluidParticles::passive of every particle of level k: from_coarser where 0 ≤ φ_k < guard
+/// and band_edge beyond (own: the level's zones, null on level 0), from_finer where φ_{k+1} < 0
+/// (finer: the next level's zones, null on the finest level), active elsewhere.
 template <int D>
-LevelCounts update_activity(FluidParticles<D>& f, const ZoneDistance<D>* own, const ZoneDistance<D>* finer);
+LevelCounts update_activity(FluidParticles<D>& f, const ZoneDistance<D>* own, double guard,
+                            const ZoneDistance<D>* finer);
 
 /// Split (Barcarolo et al. 2014): every particle of `coarse` not yet split with φ_k < split gets
 /// 2^D daughters in `fine`, at x ± Δx_{k−1}/4 on each axis (the centres of its cell's quarters —
@@ -46,15 +48,19 @@ struct InterpolationStats {
   std::size_t orphans = 0;       ///< no active source within the support: fields kept
 };
 
-/// The passive particles of `target` with code `code` take ρ and u from the active particles
-/// of `source` (over `source_grid`, with the source level's kernel): the first-order moving
-/// least squares φ(x) = a_0 of Σ_j V_j W_j (1, r_j)ᵀ(1, r_j) a = Σ_j V_j W_j (1, r_j)ᵀ φ_j,
-/// r_j = (x_j − x)/h, falling back to Shepard's Σ φ_j V_j W_j / Σ V_j W_j where the moment
-/// matrix is near singular (smallest eigenvalue below 10⁻³ of its Shepard sum). with_surface:
+/// The passive particles of `target` whose code `take` accepts take ρ and u from the active
+/// particles of `source` (over `source_grid`, with the source level's kernel): the moving least
+/// squares φ(x) = a_0 of Σ_j V_j W_j c_j c_jᵀ a = Σ_j V_j W_j c_j φ_j with the quadratic basis
+/// c_j = (1, r_j, r_j ⊗ r_j), r_j = (x_j − x)/h — exact for quadratic fields: a linear fit
+/// (first order) leaves the field's curvature times the kernel's second moment, ~4 % of U in a
+/// Taylor–Green vortex at L/Δx = 25, and the viscous and pressure terms of the active particles
+/// beside the band amplify such a jump by 1/Δx² — falling back to the linear basis, then to
+/// Shepard's Σ φ_j V_j W_j / Σ V_j W_j, where the moment matrix is near singular (a free
+/// surface, a wall, few sources). with_surface:
 /// λ and the normal too (Shepard; the normal renormalised), the detection's inputs of particles
 /// whose own support is cut by the edge of their band.
 template <int D>
-InterpolationStats interpolate_passive(FluidParticles<D>& target, Passive code, const FluidParticles<D>& source,
+InterpolationStats interpolate_passive(FluidParticles<D>& target, bool from_finer, const FluidParticles<D>& source,
                                        const CellGrid<D>& source_grid, const WendlandC2<D>& source_kernel,
                                        bool with_surface);
 

@@ -195,7 +195,7 @@ class RunOutput {
     for (const auto& p : case_.probes) {
       Vec<D> x;
       for (int k = 0; k < D; ++k) x[k] = p.position.at(k);
-      row.push_back(probe_pressure(s, x));
+      row.push_back(probe_pressure(sim.levels().level(sim.levels().finest_level_at(x)), x));
     }
     for (const auto& g : case_.gauges) row.push_back(gauge_elevation(s, g.position));
     probes_->row(row);
@@ -392,20 +392,21 @@ class Progress {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
 };
 
+/// s's particles and walls, and the bodies of `bodies` (the level that holds them).
 template <int D>
-std::string particle_summary(const State<D>& s) {
+std::string particle_summary(const State<D>& s, const State<D>& bodies) {
   std::string walls;
   for (const auto& w : s.walls)
     walls += fmt::format("\n    wall {:<12} {:>8} ghosts  {}", w.name, w.ghosts,
                          word(w.no_slip ? Slip::no_slip : Slip::free_slip));
-  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+  for (std::size_t b = 0; b < bodies.bodies.size(); ++b) {
     const auto owner = -static_cast<std::int32_t>(b) - 1;
-    const auto n = std::count(s.ghosts.owner.begin(), s.ghosts.owner.end(), owner);
+    const auto n = std::count(bodies.ghosts.owner.begin(), bodies.ghosts.owner.end(), owner);
     std::string motion;
-    for (auto m : s.bodies[b].mode) motion += m == DofMode::free ? 'F' : m == DofMode::prescribed ? 'P' : '-';
+    for (auto m : bodies.bodies[b].mode) motion += m == DofMode::free ? 'F' : m == DofMode::prescribed ? 'P' : '-';
     walls += fmt::format(
         "\n    body {:<12} {:>8} ghosts  mass {:.4g}, inertia {:.4g}, motion {} (x y θ: F free, P prescribed, - fixed)",
-        s.bodies[b].name, n, s.bodies[b].mass, s.bodies[b].inertia, motion);
+        bodies.bodies[b].name, n, bodies.bodies[b].mass, bodies.bodies[b].inertia, motion);
   }
   for (const auto& note : s.setup_notes) walls += "\n    " + note;
   return fmt::format("  fluid particles {:>9}\n  ghost particles {:>9}{}", s.fluid.size(), s.ghosts.size(), walls);
@@ -483,7 +484,7 @@ int run_case_d(const Case& c, const RunOptions& opts) {
 
   say(fmt::format("deltaplus {} — case '{}' ({}D) from {}", DELTAPLUS_VERSION, c.info.name, D, c.file));
   if (checkpoint) say(fmt::format("  resumed from {} at t = {:.6g} s, step {}", checkpoint->source(), s.time, s.step));
-  say(particle_summary(s));
+  say(particle_summary(s, sim.body_state()));
   if (const std::string r = refinement_summary(sim.levels()); !r.empty()) say(r);
   say(
       fmt::format("  dx = {:g}, h = {:g}, c0 = {:g}, rho0 = {:g}, nu = {:g}, alpha = {:g}, delta = {:g}, viscous term "
@@ -584,6 +585,14 @@ int run_case_d(const Case& c, const RunOptions& opts) {
   const double pairs = static_cast<double>(sim.integrator().pairs_visited(s));
   say(fmt::format("  neighbour pairs visited: {:.4g} ({:.1f} per particle-step, {:.3g} pairs/s)", pairs,
                   pairs / std::max(1.0, steps * static_cast<double>(s.fluid.size())), pairs / std::max(wall, 1e-9)));
+  if (sim.levels().count() > 1) {
+    const auto& counts = sim.levels().stats().counts;
+    std::string text = "  refinement at the end:";
+    for (std::size_t k = 0; k < counts.size(); ++k)
+      text += fmt::format(" level {} {} active, {} passive;", k, counts[k].active,
+                          counts[k].from_coarser + counts[k].from_finer);
+    say(text);
+  }
   if (s.open.enabled)
     say(fmt::format(
         "  open boundary: {} particles entered at the inlet, {} left at the outlet, {} flowed back upstream (removed)",
@@ -617,7 +626,7 @@ CheckReport check_case_d(const Case& c) {
   r.text = fmt::format(
       "case '{}' ({}D) from {}: OK\n{}\n  dx = {:g}, h = {:g} (h/dx = {:g}), kernel support 2h = {:g}\n"
       "  initial dt = {:.4g} s (CFL {:g}), about {} steps to t = {:g} s, {} outputs",
-      c.info.name, D, c.file, particle_summary(s) + (sim.levels().count() > 1 ? "\n" : "") +
+      c.info.name, D, c.file, particle_summary(s, sim.body_state()) + (sim.levels().count() > 1 ? "\n" : "") +
       refinement_summary(sim.levels()), c.resolution.dx, r.h, c.resolution.h_over_dx, 2 * r.h, r.dt,
       c.time.cfl, r.steps, c.time.end, static_cast<long>(std::ceil(c.time.end / output_interval(c))));
   return r;

@@ -27,6 +27,13 @@ ZoneDistance<D> Levels<D>::zone_distance(int k) const {
 }
 
 template <int D>
+int Levels<D>::finest_level_at(const Vec<D>& x) const {
+  for (int k = count() - 1; k >= 1; --k)
+    if (zone_distance(k)(x) < 0.0) return k;
+  return 0;
+}
+
+template <int D>
 void Levels<D>::count_levels() {
   const int L = count();
   std::vector<ZoneDistance<D>> phi;
@@ -35,7 +42,8 @@ void Levels<D>::count_levels() {
   for (int k = 0; k < L; ++k) {
     const ZoneDistance<D>* own = k >= 1 ? &phi[static_cast<std::size_t>(k - 1)] : nullptr;
     const ZoneDistance<D>* finer = k + 1 < L ? &phi[static_cast<std::size_t>(k)] : nullptr;
-    stats_.counts[static_cast<std::size_t>(k)] = update_activity(level(k).fluid, own, finer);
+    const double guard = k >= 1 ? refinement_.bands[static_cast<std::size_t>(k - 1)].guard : 0.0;
+    stats_.counts[static_cast<std::size_t>(k)] = update_activity(level(k).fluid, own, guard, finer);
   }
 }
 
@@ -52,13 +60,12 @@ void Levels<D>::interpolate(bool with_surface) {
   // Inside the finer zones from the finer level, finest first (its own sources are active).
   for (int k = L - 2; k >= 0; --k) {
     const auto& src = level(k + 1);
-    add(interpolate_passive(level(k).fluid, Passive::from_finer, src.fluid, src.fluid_grid, src.params.kernel, false));
+    add(interpolate_passive(level(k).fluid, true, src.fluid, src.fluid_grid, src.params.kernel, false));
   }
   // In the band outside each zone from the level around it.
   for (int k = 1; k < L; ++k) {
     const auto& src = level(k - 1);
-    add(interpolate_passive(level(k).fluid, Passive::from_coarser, src.fluid, src.fluid_grid, src.params.kernel,
-                            with_surface));
+    add(interpolate_passive(level(k).fluid, false, src.fluid, src.fluid_grid, src.params.kernel, with_surface));
   }
 }
 
@@ -144,7 +151,7 @@ void Levels<D>::resume(const std::vector<std::int64_t>& next_ids) {
     for (std::size_t i = 0; i < f.size(); ++i) {
       const auto code = f.passive.empty() ? Passive::active : static_cast<Passive>(f.passive[i]);
       n.active += code == Passive::active;
-      n.from_coarser += code == Passive::from_coarser;
+      n.from_coarser += code == Passive::from_coarser || code == Passive::band_edge;
       n.from_finer += code == Passive::from_finer;
     }
   }

@@ -63,6 +63,9 @@ class Levels {
   [[nodiscard]] const Refinement<D>& refinement() const { return refinement_; }
   [[nodiscard]] const RefinementStats& stats() const { return stats_; }
 
+  /// The finest level whose zones hold x (0 outside every zone): where a probe reads.
+  [[nodiscard]] int finest_level_at(const Vec<D>& x) const;
+
   /// Level k's zones (k ≥ 1) at the present state.
   [[nodiscard]] ZoneDistance<D> zone_distance(int k) const;
 

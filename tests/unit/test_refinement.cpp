@@ -1,0 +1,184 @@
+// The transfers of the adaptive particle refinement (refinement/apr.hpp, refinement/zones.hpp)
+// against answers known exactly: the zones' signed distances, the split's mass and centre,
+// the interpolation of polynomial fields, the active/passive codes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "deltaplus/model/refinement.hpp"
+#include "deltaplus/refinement/apr.hpp"
+#include "deltaplus/refinement/zones.hpp"
+
+namespace {
+
+using namespace dp;
+using V = Vec<2>;
+
+/// A square lattice of spacing dx filling [lo, hi]² with the given fields, every particle active.
+FluidParticles<2> lattice(double lo, double hi, double dx, double rho0, auto rho_of, auto vel_of) {
+  FluidParticles<2> f;
+  f.spacing = dx;
+  for (double y = lo + 0.5 * dx; y < hi; y += dx)
+    for (double x = lo + 0.5 * dx; x < hi; x += dx) {
+      const V p(x, y);
+      f.pos.push_back(p);
+      f.rho.push_back(rho_of(p));
+      f.vel.push_back(vel_of(p));
+    }
+  const std::size_t n = f.pos.size();
+  f.mass.assign(n, rho0 * dx * dx);
+  f.vol.resize(n);
+  for (std::size_t i = 0; i < n; ++i) f.vol[i] = f.mass[i] / f.rho[i];
+  f.p.assign(n, 0.0);
+  f.id.resize(n);
+  for (std::size_t i = 0; i < n; ++i) f.id[i] = static_cast<std::int64_t>(i);
+  f.drho.assign(n, 0.0);
+  f.acc.assign(n, V::Zero());
+  f.lambda.assign(n, 1.0);
+  f.surface.assign(n, 0);
+  f.normal.assign(n, V::Zero());
+  f.shift.assign(n, V::Zero());
+  f.shift_normal.assign(n, V::Zero());
+  f.kind.assign(n, 0);
+  f.passive.assign(n, 0);
+  f.split.assign(n, 0);
+  return f;
+}
+
+Refinement<2> box_refinement(const V& lo, const V& hi) {
+  Refinement<2> r;
+  RefinementZone<2> z;
+  z.shape = Shape<2>::make_box(lo, hi);
+  r.zones.push_back(z);
+  r.bands.push_back(refinement_bands(0.02, 0.02));
+  return r;
+}
+
+// tier: verification
+TEST(Refinement, ZoneDistanceIsTheSignedDistance) {
+  // A box [0.3, 0.7]²: −0.2 at its centre, 0.1 beside a face, the corner distance diagonally.
+  const auto r = box_refinement(V(0.3, 0.3), V(0.7, 0.7));
+  const ZoneDistance<2> phi(r, 1, {}, 0.0, 10.0);
+  EXPECT_NEAR(phi(V(0.5, 0.5)), -0.2, 1e-14);
+  EXPECT_NEAR(phi(V(0.8, 0.5)), 0.1, 1e-14);
+  EXPECT_NEAR(phi(V(0.8, 0.8)), 0.1 * std::sqrt(2.0), 1e-14);
+  // A circle grown by 0.05 (a band around a cylinder): |x − c| − R − 0.05.
+  Refinement<2> rc;
+  RefinementZone<2> z;
+  z.shape = Shape<2>::make_circle(V(1.0, 2.0), 0.5);
+  z.grow = 0.05;
+  rc.zones.push_back(z);
+  rc.bands.push_back(refinement_bands(0.02, 0.02));
+  const ZoneDistance<2> pc(rc, 1, {}, 0.0, 10.0);
+  EXPECT_NEAR(pc(V(1.0, 2.0)), -0.55, 1e-14);
+  EXPECT_NEAR(pc(V(1.6, 2.0)), 0.05, 1e-14);
+  // Beyond the reach, a lower bound that is still beyond it.
+  const ZoneDistance<2> near(rc, 1, {}, 0.0, 0.1);
+  EXPECT_GT(near(V(3.0, 2.0)), 0.1);
+  EXPECT_LE(near(V(3.0, 2.0)), 1.45 + 1e-14);
+}
+
+// tier: verification
+TEST(Refinement, SplitConservesMassMomentumAndCentreExactly) {
+  // Coarse particles with arbitrary masses and velocities: their daughters sum to them.
+  auto coarse = lattice(0.0, 0.4, 0.02, 1000.0, [](const V&) { return 1001.5; }, [](const V& x) {
+    return V(std::sin(7.0 * x[1]), x[0] * x[0]);
+  });
+  for (std::size_t i = 0; i < coarse.size(); ++i) coarse.mass[i] *= 1.0 + 0.01 * std::sin(static_cast<double>(i));
+  auto fine = lattice(0.0, 0.0, 0.01, 1000.0, [](const V&) { return 1000.0; }, [](const V&) { return V::Zero(); });
+  const auto r = box_refinement(V(0.2, 0.0), V(0.4, 0.4));
+  const ZoneDistance<2> phi(r, 1, {}, 0.0, 10.0);
+  const auto& bands = r.bands[0];
+  Box<2> domain;
+  domain.lo = V(0.0, 0.0);
+  domain.hi = V(0.4, 0.4);
+  std::int64_t next_id = 1000;
+  const std::size_t split = split_mothers(coarse, fine, phi, bands, domain, next_id);
+  ASSERT_GT(split, 0u);
+  EXPECT_EQ(fine.size(), 4 * split);
+  EXPECT_EQ(next_id, 1000 + static_cast<std::int64_t>(fine.size()));
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < coarse.size(); ++i) {
+    if (coarse.split[i] == 0) {
+      EXPECT_GE(phi(coarse.pos[i]), bands.split);
+      continue;
+    }
+    EXPECT_LT(phi(coarse.pos[i]), bands.split);
+    double mass = 0.0;
+    V centre = V::Zero(), momentum = V::Zero();
+    for (std::size_t d = 4 * m; d < 4 * m + 4; ++d) {
+      mass += fine.mass[d];
+      centre += fine.mass[d] * fine.pos[d];
+      momentum += fine.mass[d] * fine.vel[d];
+      EXPECT_EQ(fine.passive[d], static_cast<std::uint8_t>(Passive::from_coarser));
+      EXPECT_NEAR((fine.pos[d] - coarse.pos[i]).cwiseAbs().maxCoeff(), 0.005, 1e-15);  // ±Δx/4
+    }
+    EXPECT_EQ(mass, coarse.mass[i]);  // m/4 is exact in binary
+    EXPECT_NEAR((centre / mass - coarse.pos[i]).norm(), 0.0, 1e-15);
+    EXPECT_NEAR((momentum - coarse.mass[i] * coarse.vel[i]).norm(), 0.0, 1e-15 * coarse.mass[i]);
+    ++m;
+  }
+  EXPECT_EQ(m, split);
+  // A second pass splits nothing: every mother near the zone has its daughters.
+  EXPECT_EQ(split_mothers(coarse, fine, phi, bands, domain, next_id), 0u);
+}
+
+// tier: verification
+TEST(Refinement, RemovalAndActivityFollowTheBands) {
+  auto fine = lattice(0.0, 0.6, 0.01, 1000.0, [](const V&) { return 1000.0; }, [](const V&) { return V::Zero(); });
+  const auto r = box_refinement(V(0.2, 0.2), V(0.4, 0.4));
+  const ZoneDistance<2> phi(r, 1, {}, 0.0, 10.0);
+  const auto& b = r.bands[0];
+  const std::size_t removed = remove_beyond_band(fine, phi, b);
+  EXPECT_GT(removed, 0u);
+  const LevelCounts n = update_activity<2>(fine, &phi, b.guard, nullptr);
+  EXPECT_EQ(n.active + n.from_coarser + n.from_finer, fine.size());
+  EXPECT_EQ(n.from_finer, 0u);
+  EXPECT_EQ(n.active, 400u);  // the 20 × 20 sites inside the zone
+  for (std::size_t i = 0; i < fine.size(); ++i) {
+    const double d = phi(fine.pos[i]);
+    EXPECT_LT(d, b.remove);
+    const auto code = static_cast<Passive>(fine.passive[i]);
+    EXPECT_EQ(code, d < 0.0 ? Passive::active : d < b.guard ? Passive::from_coarser : Passive::band_edge);
+  }
+}
+
+// tier: verification
+TEST(Refinement, InterpolationIsExactForQuadraticFields) {
+  // Sources on a coarse lattice, targets anywhere among them — inside, and at one Δx from the
+  // sources' edge (a one-sided support): the quadratic moving least squares returns quadratic
+  // fields to round-off; a Shepard average would not (its error is the field's curvature times
+  // the kernel's second moment).
+  auto rho = [](const V& x) { return 1000.0 + 3.0 * x[0] - 2.0 * x[1] + 5.0 * x[0] * x[1] + 4.0 * x[0] * x[0]; };
+  auto vel = [](const V& x) { return V(1.0 + x[1] * x[1], -0.5 * x[0] + 2.0 * x[0] * x[1]); };
+  const double dx = 0.02;
+  auto src = lattice(0.0, 0.6, dx, 1000.0, rho, vel);
+  Box<2> box;
+  box.lo = V(-0.1, -0.1);
+  box.hi = V(0.7, 0.7);
+  const WendlandC2<2> kernel(2.0 * dx);
+  CellGrid<2> grid;
+  grid.setup(box, kernel.support, 0.0);
+  apply_permutation(src, grid.sort(src.pos));
+  auto target = lattice(0.0, 0.0, dx, 1000.0, rho, vel);
+  for (const V x : {V(0.3, 0.3), V(0.317, 0.288), V(0.02, 0.31), V(0.59, 0.59)}) {
+    target.resize(target.size() + 1);
+    target.pos.back() = x;
+    target.rho.back() = 0.0;
+    target.vel.back() = V::Zero();
+    target.passive.back() = static_cast<std::uint8_t>(Passive::from_coarser);
+  }
+  const auto stats = interpolate_passive<2>(target, false, src, grid, kernel, false);
+  EXPECT_EQ(stats.interpolated, 4u);
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    EXPECT_NEAR(target.rho[i], rho(target.pos[i]), 1e-9) << target.pos[i].transpose();
+    EXPECT_NEAR((target.vel[i] - vel(target.pos[i])).norm(), 0.0, 1e-11) << target.pos[i].transpose();
+  }
+  // Passive sources are not used: a target among passive sources only has no source.
+  for (auto& p : src.passive) p = static_cast<std::uint8_t>(Passive::from_finer);
+  const auto none = interpolate_passive<2>(target, false, src, grid, kernel, false);
+  EXPECT_EQ(none.orphans, 4u);
+}
+
+}  // namespace
