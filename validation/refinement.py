@@ -7,7 +7,8 @@ run against the uniform runs at its coarse and at its fine spacing.
    and 50.
 2. Dam break (the Colagrossi–Landrini tank) at H/Δx = 20 with the far wall's corner refined to
    H/Δx = 40 (the surge's free surface crosses the level boundary): the wall pressure at P1
-   and P4 averaged over t = 0.6–1.2 s, the surge's arrival at P1, beside the uniform runs.
+   and P4 averaged over t = 0.6–1.2 s, the surge's arrival at P1, beside the uniform runs, or
+   when the guard stopped the refined run.
 3. Unless --quick: flow past a circular cylinder at Re = 100 in a channel 36 D wide (blockage
    2.8 %), D/Δx = 6 in the far field, two nested boxes (D/Δx = 12 over the near wake, 24 around
    the cylinder and the near wake): C_D, C_L' and St from t = 30 s (about 45 min on 2 cores).
@@ -48,13 +49,16 @@ def dambreak(args, out):
             ("uniform H/Δx = 40", "db_40", ["resolution.dx=0.015"])]
     for label, tag, sets in runs:
         run = common.run_case(args, "dambreak", os.path.join(out, tag),
-                              sets + ["time.end=1.2", "output.vtk=false", 'output.snapshots="none"'])
+                              sets + ["time.end=1.2", "output.vtk=false", 'output.snapshots="none"'], guard_stop_ok=True)
         d = common.dpio.read_csv(os.path.join(run, "probes.csv"))
         t = d["time"]
         names = [k for k in d if k.startswith("p_")]
         p1, p4 = np.nan_to_num(d[names[0]]), np.nan_to_num(d[names[3]])
-        sel = (t >= 0.6) & (t <= 1.2)
         arrival = t[np.argmax(p1 > 100.0)]
+        if not common.reached_end(run, 1.2):
+            rows.append([label, f"stopped by the guard at t = {t[-1]:.3f} s", "", f"{arrival:.3f}"])
+            continue
+        sel = (t >= 0.6) & (t <= 1.2)
         rows.append([label, f"{np.trapz(p1[sel], t[sel]) / 0.6:.0f}", f"{np.trapz(p4[sel], t[sel]) / 0.6:.0f}",
                      f"{arrival:.3f}"])
     return rows

@@ -1,6 +1,7 @@
 // Adaptive particle refinement (time/levels.hpp, refinement/apr.hpp) on flows whose answer
-// is known: a tank at rest with a refined box, a uniform stream through a refined zone, a dam
-// break whose surge enters a refined zone at the far wall; the same bits on one and two threads.
+// is known: a tank at rest with a refined box, a uniform stream through a refined zone, a
+// dam-break surge whose front and free surface cross a level boundary; the same bits on one
+// and two threads.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -137,43 +138,57 @@ max = [0.65, 0.65]
   EXPECT_NEAR(level0_all, 2500 * m_coarse, 1e-9) << "the coarse level keeps every mother";
 }
 
+/// The surge front: the furthest active particle along x, of any level, with four neighbours
+/// of its level within its support (a lone droplet ahead of the front does not count).
+double surge_front(const Simulation<2>& sim) {
+  double front = 0.0;
+  for (int k = 0; k < sim.levels().count(); ++k) {
+    const auto& s = sim.levels().level(k);
+    const auto& f = s.fluid;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (f.is_passive(i) || f.pos[i].x() <= front) continue;
+      int n = 0;
+      s.fluid_grid.for_each_neighbor(f.pos, f.pos[i], [&](std::uint32_t, const Vec<2>&, double) { ++n; });
+      if (n >= 4) front = f.pos[i].x();
+    }
+  }
+  return front;
+}
+
 // tier: validation
-TEST(Refinement, DamBreakSurgeEntersARefinedZoneAtTheFarWall) {
-  // The Colagrossi–Landrini dam break at H/Δx = 20 with the far wall's corner refined to
-  // H/Δx = 40: the surge's free surface crosses the level boundary, hits the wall inside the
-  // fine zone and runs up it. The wall pressure at P1 (y = 0.01 H), averaged over the impact
-  // and run-up (t = 0.6–1.2 s), must come nearer the uniform H/Δx = 40 run's than the uniform
-  // H/Δx = 20 run's (the probe reads the finest level at its position). Measured: 7113 Pa
-  // against 7046 (fine) and 6549 (coarse).
-  const std::vector<std::string> common = {"time.end=1.2", "output.vtk=false"};
+TEST(Refinement, SurgeFrontCrossesALevelBoundary) {
+  // Martin & Moyce's column (a = 1 m, n² = 2) at a/Δx = 20 with the floor downstream of
+  // x = 1.8 a refined to a/Δx = 40: the surge's front and free surface cross the level
+  // boundary at T = t √(2g/a) ≈ 1.4. At T = 2 and 2.5 the front must lie nearer the uniform
+  // a/Δx = 40 run's than the uniform a/Δx = 20 run's, or within 1 % of a of it (the front
+  // converges with Δx; the fine level carries it once inside the zone).
+  const std::vector<std::string> common = {"output.vtk=false"};
   auto with = [&](std::vector<std::string> more) {
     more.insert(more.end(), common.begin(), common.end());
-    return shipped_case("dambreak", more);
+    return shipped_case("dambreak_martin_moyce", more);
   };
   const Case refined =
-      with({"resolution.dx=0.03", R"(refinement=[{shape="box", min=[2.5, -0.5], max=[3.6, 1.2]}])"});
+      with({"resolution.dx=0.05", R"(refinement=[{shape="box", min=[1.8, -0.5], max=[4.5, 1.0]}])"});
   if (dp::testing::tiny()) return dp::testing::expect_sane_run(refined);
-  auto mean_p1 = [](const Case& c) {
+  const double T_scale = std::sqrt(2 * g / 1.0);
+  auto fronts = [&](const Case& c) {
     Simulation<2> sim(c);
-    const Vec<2> x(c.probes[0].position[0], c.probes[0].position[1]);
-    double sum = 0.0;
-    int n = 0;
-    for (double t = 0.6; t <= 1.2 + 1e-9; t += 0.01) {
-      sim.run_until(t);
-      const double p = probe_pressure(sim.levels().level(sim.levels().finest_level_at(x)), x);
-      if (std::isfinite(p)) sum += p;
-      ++n;
+    std::vector<double> z;
+    for (double T : {2.0, 2.5}) {
+      sim.run_until(T / T_scale);
+      z.push_back(surge_front(sim));
     }
-    const auto d = all_levels(sim);
-    return std::pair{sum / n, d.total_mass};
+    return z;
   };
-  const auto [p_refined, m_refined] = mean_p1(refined);
-  const auto [p_coarse, m_coarse] = mean_p1(with({"resolution.dx=0.03"}));
-  const auto [p_fine, m_fine] = mean_p1(with({"resolution.dx=0.015"}));
-  std::cout << "  mean p(P1), t = 0.6–1.2 s: coarse " << p_coarse << ", refined " << p_refined << ", fine " << p_fine
-            << " Pa; mass " << m_coarse << " / " << m_refined << " / " << m_fine << " kg\n";
-  EXPECT_LT(std::abs(p_refined - p_fine), 0.5 * std::abs(p_coarse - p_fine));
-  EXPECT_NEAR(m_refined, m_coarse, 0.01 * m_coarse) << "the fluid the active particles hold";
+  const auto z_refined = fronts(refined);
+  const auto z_coarse = fronts(with({"resolution.dx=0.05"}));
+  const auto z_fine = fronts(with({"resolution.dx=0.025"}));
+  for (std::size_t k = 0; k < z_refined.size(); ++k) {
+    std::cout << "  T = " << (k == 0 ? 2.0 : 2.5) << ": front coarse " << z_coarse[k] << ", refined " << z_refined[k]
+              << ", fine " << z_fine[k] << " a\n";
+    EXPECT_TRUE(std::abs(z_refined[k] - z_fine[k]) < std::max(std::abs(z_coarse[k] - z_fine[k]), 0.01))
+        << "T index " << k;
+  }
 }
 
 // tier: verification

@@ -175,12 +175,44 @@ InterpolationStats interpolate_passive(FluidParticles<D>& target, bool from_fine
   return {interpolated, shepard, orphans};
 }
 
+template <int D>
+std::size_t keep_passive_off_walls(FluidParticles<D>& f, const GhostParticles<D>& ghosts,
+                                   const CellGrid<D>& ghost_grid, std::size_t first, bool from_finer_only) {
+  if (ghosts.size() == 0 || f.passive.empty()) return 0;
+  const double dx = f.spacing, closest = 0.8 * dx;
+  const std::size_t n = f.size();
+  std::size_t moved = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : moved)
+  for (std::size_t i = first; i < n; ++i) {
+    if (f.passive[i] == 0 || (from_finer_only && f.passive[i] != static_cast<std::uint8_t>(Passive::from_finer)))
+      continue;
+    bool was_moved = false;
+    for (int it = 0; it < 8; ++it) {
+      double d2 = closest * closest;
+      Vec<D> nearest = Vec<D>::Zero();
+      ghost_grid.for_each_within(ghosts.pos, f.pos[i], d2, [&](std::uint32_t, const Vec<D>& rij, double r2) {
+        if (r2 < d2) {
+          d2 = r2;
+          nearest = rij;
+        }
+      });
+      if (!(nearest.squaredNorm() > 0.0)) break;  // no ghost nearer than 0.8 Δx
+      f.pos[i] -= 0.125 * dx * nearest / std::sqrt(d2);
+      was_moved = true;
+    }
+    moved += was_moved ? 1 : 0;
+  }
+  return moved;
+}
+
 #define DELTAPLUS_INSTANTIATE(D)                                                                                    \
   template LevelCounts update_activity<D>(FluidParticles<D>&, const ZoneDistance<D>*, double,                     \
                                           const ZoneDistance<D>*);                                                  \
   template std::size_t split_mothers<D>(FluidParticles<D>&, FluidParticles<D>&, const ZoneDistance<D>&,            \
                                         const RefinementBands&, const Box<D>&, std::int64_t&);                     \
   template std::size_t remove_beyond_band<D>(FluidParticles<D>&, const ZoneDistance<D>&, const RefinementBands&); \
+  template std::size_t keep_passive_off_walls<D>(FluidParticles<D>&, const GhostParticles<D>&,                    \
+                                                 const CellGrid<D>&, std::size_t, bool);                            \
   template InterpolationStats interpolate_passive<D>(FluidParticles<D>&, bool, const FluidParticles<D>&,          \
                                                      const CellGrid<D>&, const WendlandC2<D>&, bool);
 DELTAPLUS_INSTANTIATE(2)

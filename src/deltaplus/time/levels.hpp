@@ -22,6 +22,7 @@ struct RefinementStats {
   std::size_t splits = 0;           ///< mothers split in the last step
   std::size_t removed = 0;          ///< daughters removed in the last step
   InterpolationStats interpolation;  ///< the passive particles of the last stage, all levels
+  std::size_t kept_off_walls = 0;     ///< passive particles moved off a wall after the last step
 };
 
 template <int D>
