@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <numbers>
+
+#include <Eigen/Dense>
 #include <iostream>
 
 #include "case_runner.hpp"
@@ -215,4 +218,49 @@ TEST(Refinement, OneAndTwoThreadsGiveTheSameBits) {
   EXPECT_GT(n1, 0u) << "the column must reach the zone's band";
   ASSERT_EQ(one.size(), two.size());
   EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)), 0);
+}
+
+// tier: validation
+TEST(Refinement, ZoneCarriedByAnOscillatingCylinder) {
+  // cases/oscillating_cylinder.toml at a/Δx = 5 with a circle of radius 2a around the
+  // cylinder at a/Δx = 10, carried by it (x = 0.3 + A sin ωt): the zone sweeps the resting
+  // water, splitting mothers ahead of the cylinder and removing daughters behind it every
+  // period. Least squares over the cycles after the start, F = −m_a ẍ − c ẋ + F0: C_a must
+  // match potential flow for a circle centred in a square (1.2111) as well as the uniform
+  // runs do — within 6 % (uniform +4.1 % at a/Δx = 5, +3.2 % at 10; docs/validation.md) — and
+  // the force stay harmonic.
+  const double a = 0.1, A = 0.02, w = 2 * std::numbers::pi;
+  const Case c = shipped_case("oscillating_cylinder",
+                              {"resolution.dx=0.02", "time.end=3.0", "output.vtk=false",
+                               R"(refinement=[{shape="circle", center=[0.3, 0.3], radius=0.2, body="cylinder"}])"});
+  if (dp::testing::tiny()) return dp::testing::expect_sane_run(c);
+  Simulation<2> sim(c);
+  ASSERT_EQ(sim.levels().count(), 2);
+  ASSERT_EQ(sim.body_state().bodies.size(), 1u);
+  EXPECT_TRUE(sim.state().bodies.empty()) << "the body lives on the finest level only";
+  std::vector<std::array<double, 4>> rows;
+  std::size_t splits = 0;
+  while (sim.state().time < 3.0 - 1e-12) {
+    ASSERT_EQ(sim.advance(3.0), "");
+    splits += sim.levels().stats().splits;
+    const auto& b = sim.body_state().bodies[0];
+    const double t = sim.state().time;
+    if (t >= 1.5) rows.push_back({-A * w * w * std::sin(w * t), A * w * std::cos(w * t), 1.0, b.force().x()});
+  }
+  Eigen::MatrixXd M(rows.size(), 3);
+  Eigen::VectorXd F(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    M.row(k) << rows[k][0], rows[k][1], rows[k][2];
+    F[k] = rows[k][3];
+  }
+  const Eigen::Vector3d coef = M.colPivHouseholderQr().solve(F);
+  const double Ca = -coef[0] / (1000.0 * std::numbers::pi * a * a);
+  const double Ca_theory =
+      dp::testing::interpolate(dp::testing::reference_table("added_mass_circle_in_square.txt"), a / 0.3);
+  const double residual = (F - M * coef).norm() / std::sqrt(static_cast<double>(rows.size())) / F.cwiseAbs().maxCoeff();
+  std::cout << "  C_a = " << Ca << " (potential flow " << Ca_theory << "), c/(m_a ω) = " << -coef[1] / (-coef[0] * w)
+            << ", rms residual " << residual << " of max |F|, " << splits << " mothers split\n";
+  EXPECT_GT(splits, 0u) << "the moving zone must reach new fluid";
+  EXPECT_NEAR(Ca / Ca_theory, 1.0, 0.06);
+  EXPECT_LT(residual, 0.05) << "the force is harmonic, in phase with the acceleration";
 }

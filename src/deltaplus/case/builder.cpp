@@ -840,6 +840,7 @@ void place_zones(const Case& c, const std::vector<RigidBody<D>>& bodies, Refinem
       z.body = static_cast<int>(it - bodies.begin());
       if (spec.shape == ZoneShape::body) {
         z.shape = it->outline;
+        z.outline = true;
         z.bends = it->undulates();
       } else {
         z.shape = shape_in_body_frame<D>(z.shape, it->motion.x, rotation(it->motion).transpose());
@@ -925,7 +926,7 @@ LevelSet<D> build_levels(const Case& c) {
       if (z.body < 0) continue;
       const auto& b = fine_bodies[static_cast<std::size_t>(z.body)];
       const auto& b0 = coarse_bodies[static_cast<std::size_t>(z.body)];
-      if (z.bends || c.refinement[static_cast<std::size_t>(&z - ref.zones.data())].shape == ZoneShape::body)
+      if (z.outline)
         z.shape = b.outline;
       else
         z.shape = translated<D>(z.shape, Vec<D>(rotation(b.motion).transpose() * (b0.motion.x - b.motion.x)));

@@ -26,7 +26,8 @@ struct RefinementZone {
   Shape<D> shape;
   double grow = 0.0;  ///< the zone reaches this far beyond the shape's surface
   int body = -1;      ///< ≥ 0: the shape is in this body's frame (index among the run's bodies)
-  bool bends = false;  ///< the shape is the body's own outline and bends with it (a swimming foil)
+  bool outline = false;  ///< the shape is the body's own outline (a band around the body)
+  bool bends = false;    ///< … and bends with it (a swimming foil)
 };
 
 /// The codes of FluidParticles::passive.

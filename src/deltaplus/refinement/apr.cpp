@@ -31,10 +31,13 @@ std::size_t split_mothers(FluidParticles<D>& coarse, FluidParticles<D>& fine, co
                           const RefinementBands& bands, const Box<D>& domain, std::int64_t& next_id) {
   const std::size_t nc = coarse.size();
   coarse.split.resize(nc);
+  std::vector<double> distance(nc);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nc; ++i) distance[i] = phi(coarse.pos[i]);
   std::vector<std::uint32_t> mothers;
   for (std::size_t i = 0; i < nc; ++i) {  // serial: the daughters' order (and ids) must not depend on threads
     if (coarse.is_buffer(i)) continue;
-    const double d = phi(coarse.pos[i]);
+    const double d = distance[i];
     if (coarse.split[i] != 0) {
       if (d >= bands.unsplit) coarse.split[i] = 0;
     } else if (d < bands.split) {
