@@ -11,7 +11,9 @@ run against the uniform runs at its coarse and at its fine spacing.
    when the guard stopped the refined run.
 3. Unless --quick: flow past a circular cylinder at Re = 100 in a channel 36 D wide (blockage
    2.8 %), D/Δx = 6 in the far field, two nested boxes (D/Δx = 12 over the near wake, 24 around
-   the cylinder and the near wake): C_D, C_L' and St from t = 30 s (about 45 min on 2 cores).
+   the cylinder and the near wake): C_D, C_L' and St from t = 70 s to 100 s (the shedding
+   starts later than in the uniform runs: at t = 46 s its lift amplitude is still growing; a
+   run to t = 46 s took 73 min on 2 busy cores).
 
 Writes refinement.md."""
 import os
@@ -19,6 +21,7 @@ import os
 import numpy as np
 
 import common
+import cylinder as cylinder_study  # validation/cylinder.py: the shedding statistics
 
 
 def taylor_green(args, out):
@@ -66,19 +69,14 @@ def dambreak(args, out):
 
 def cylinder(args, out):
     sets = ["resolution.dx=0.16666666666666666", "domain.min=[-5.0, -18.0]", "domain.max=[12.0, 18.0]",
-            "fluid.0.min=[-5.0, -18.0]", "fluid.0.max=[12.0, 18.0]", "time.end=46", "time.output_interval=2.0",
+            "fluid.0.min=[-5.0, -18.0]", "fluid.0.max=[12.0, 18.0]", "time.end=100", "time.output_interval=2.0",
             'output.snapshots="none"',
             'refinement=[{name="wake", shape="box", min=[-2.0, -3.0], max=[9.0, 3.0]}, '
             '{name="near", level=2, shape="box", min=[-1.2, -1.5], max=[6.0, 1.5]}]']
     run = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_24"), sets)
     d = common.dpio.read_csv(os.path.join(run, "bodies.csv"))
-    t, cd, cl = d["time"], d["cylinder_CD"], d["cylinder_CL"]
-    sel = t >= 30.0
-    ts, cls = t[sel], cl[sel] - cl[sel].mean()
-    crossings = ts[1:][(cls[:-1] < 0) & (cls[1:] >= 0)]
-    st = (len(crossings) - 1) / (crossings[-1] - crossings[0]) if len(crossings) > 2 else float("nan")
-    amp = 0.5 * (cl[sel].max() - cl[sel].min())
-    return [["D/Δx = 6 / 12 / 24, channel 36 D", f"{cd[sel].mean():.3f}", f"{amp:.3f}", f"{st:.4f}"]]
+    st = cylinder_study.shedding_statistics(d["time"], d["cylinder_CD"], d["cylinder_CL"], 70.0)
+    return [["D/Δx = 6 / 12 / 24, channel 36 D", f"{st['cd']:.3f}", f"{st['cl_amp']:.3f}", f"{st['st']:.4f}"]]
 
 
 def main():

@@ -15,6 +15,7 @@ enum class Stage : int {
   integrate,
   free_surface,
   shifting,
+  refinement,
   output,
   count
 };
@@ -22,7 +23,8 @@ enum class Stage : int {
 inline constexpr std::array<std::string_view, static_cast<int>(Stage::count)> stage_names = {
     "neighbour search + sort", "ghost extrapolation", "density gradient (L, ∇ρ)",
     "continuity + momentum",   "body forces",         "RK4 update",
-    "free-surface detection",  "particle shifting",   "output"};
+    "free-surface detection",  "particle shifting",   "refinement transfers",
+    "output"};
 
 struct StageTimers {
   std::array<double, static_cast<int>(Stage::count)> seconds{};

@@ -577,14 +577,18 @@ int run_case_d(const Case& c, const RunOptions& opts) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   const auto steps = static_cast<double>(s.step - first_step);
+  // Every level's particles (a refined run steps them all) and pairs.
+  double particles = 0.0, pairs = 0.0;
+  for (int k = 0; k < sim.levels().count(); ++k) {
+    particles += static_cast<double>(sim.levels().level(k).fluid.size());
+    pairs += static_cast<double>(sim.levels().integrator(k).pairs_visited(sim.levels().level(k)));
+  }
   say(fmt::format("  {} steps{} in {:.2f} s wall clock ({:.1f} steps/s, {:.3g} particle-steps/s), {} frames",
                   s.step - first_step, resume ? fmt::format(" (to step {})", s.step) : std::string(), wall,
-                  steps / std::max(wall, 1e-9), steps * static_cast<double>(s.fluid.size()) / std::max(wall, 1e-9),
-                  out.frames()));
+                  steps / std::max(wall, 1e-9), steps * particles / std::max(wall, 1e-9), out.frames()));
   // Pairs within the support (2h) visited by every sweep of every stage (neighbour-list counters).
-  const double pairs = static_cast<double>(sim.integrator().pairs_visited(s));
   say(fmt::format("  neighbour pairs visited: {:.4g} ({:.1f} per particle-step, {:.3g} pairs/s)", pairs,
-                  pairs / std::max(1.0, steps * static_cast<double>(s.fluid.size())), pairs / std::max(wall, 1e-9)));
+                  pairs / std::max(1.0, steps * particles), pairs / std::max(wall, 1e-9)));
   if (sim.levels().count() > 1) {
     const auto& counts = sim.levels().stats().counts;
     std::string text = "  refinement at the end:";
@@ -597,7 +601,9 @@ int run_case_d(const Case& c, const RunOptions& opts) {
     say(fmt::format(
         "  open boundary: {} particles entered at the inlet, {} left at the outlet, {} flowed back upstream (removed)",
         s.open.entered, s.open.left, s.open.backflow));
-  auto& timers = sim.integrator().timers();
+  StageTimers timers = sim.integrator().timers();  // every level's (the interpolation is in the RK4 update's)
+  for (int k = 1; k < sim.levels().count(); ++k)
+    for (int j = 0; j < static_cast<int>(Stage::count); ++j) timers.seconds[j] += sim.levels().integrator(k).timers().seconds[j];
   say("  time per stage:");
   for (int k = 0; k < static_cast<int>(Stage::count); ++k)
     say(fmt::format("    {:<28} {:9.3f} s  {:5.1f} %", stage_names[k], timers.seconds[k],

@@ -57,6 +57,7 @@ void Levels<D>::interpolate(bool with_surface) {
     stats_.interpolation.orphans += s.orphans;
   };
   for (int k = 0; k < L; ++k) integrator(k).refresh_grids(level(k), false);  // the sources' grids at their stage state
+  ScopedTimer t(integrator(0).timers(), Stage::refinement);
   // Inside the finer zones from the finer level, finest first (its own sources are active).
   for (int k = L - 2; k >= 0; --k) {
     const auto& src = level(k + 1);
@@ -123,27 +124,31 @@ template <int D>
 void Levels<D>::adapt() {
   if (!refinement_.enabled()) return;
   const int L = count();
-  stats_.splits = stats_.removed = stats_.kept_off_walls = 0;
   std::vector<std::uint8_t> changed(static_cast<std::size_t>(L), 0);
-  for (int k = 1; k < L; ++k) {
-    const ZoneDistance<D> phi = zone_distance(k);
-    const auto& bands = refinement_.bands[static_cast<std::size_t>(k - 1)];
-    auto& fine = level(k);
-    const std::size_t born = fine.fluid.size();
-    const std::size_t split =
-        split_mothers(level(k - 1).fluid, fine.fluid, phi, bands, fine.domain, next_id_[static_cast<std::size_t>(k)]);
-    // The new daughters off the walls (the ghosts are fixed: their grid holds).
-    stats_.kept_off_walls += keep_passive_off_walls(fine.fluid, fine.ghosts, fine.ghost_grid, born, false);
-    const std::size_t removed = remove_beyond_band(fine.fluid, phi, bands);
-    stats_.splits += split;
-    stats_.removed += removed;
-    if (split + removed > 0) changed[static_cast<std::size_t>(k)] = 1;
+  {
+    ScopedTimer t(integrator(0).timers(), Stage::refinement);
+    stats_.splits = stats_.removed = stats_.kept_off_walls = 0;
+    for (int k = 1; k < L; ++k) {
+      const ZoneDistance<D> phi = zone_distance(k);
+      const auto& bands = refinement_.bands[static_cast<std::size_t>(k - 1)];
+      auto& fine = level(k);
+      const std::size_t born = fine.fluid.size();
+      const std::size_t split =
+          split_mothers(level(k - 1).fluid, fine.fluid, phi, bands, fine.domain, next_id_[static_cast<std::size_t>(k)]);
+      // The new daughters off the walls (the ghosts are fixed: their grid holds).
+      stats_.kept_off_walls += keep_passive_off_walls(fine.fluid, fine.ghosts, fine.ghost_grid, born, false);
+      const std::size_t removed = remove_beyond_band(fine.fluid, phi, bands);
+      stats_.splits += split;
+      stats_.removed += removed;
+      if (split + removed > 0) changed[static_cast<std::size_t>(k)] = 1;
+    }
+    count_levels();
   }
-  count_levels();
   for (int k = 0; k < L; ++k) {
     auto& s = level(k);
-    if (changed[static_cast<std::size_t>(k)] != 0) integrator(k).particles_changed(s);
+    if (changed[static_cast<std::size_t>(k)] != 0) integrator(k).particles_changed(s);  // timed as a sort
     // Inside a finer zone the passive particles follow the finer level's velocity: off the walls.
+    ScopedTimer t(integrator(0).timers(), Stage::refinement);
     stats_.kept_off_walls += keep_passive_off_walls(s.fluid, s.ghosts, s.ghost_grid, 0, true);
   }
 }
