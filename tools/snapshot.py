@@ -163,6 +163,9 @@ def render(vtp_path, field, out_path, plt, slice_normal="y"):
     pts = data["points"]
     kind = data["arrays"].get("kind", np.zeros(len(pts), np.uint8))
     fluid = kind == 0
+    passive = data["arrays"].get("passive")
+    if passive is not None:  # a refined run: the active particles of every level
+        fluid &= passive == 0
     dx, dim = particle_spacing(data, fluid)
     keep = np.ones(len(pts), bool)
     plane, note = (0, 1), ""
@@ -207,7 +210,12 @@ def render(vtp_path, field, out_path, plt, slice_normal="y"):
             if vmin == vmax:
                 vmin, vmax = vmin - 0.5 * (abs(vmin) or 1.0), vmax + 0.5 * (abs(vmax) or 1.0)
         f = fluid & keep
-        sc = ax.scatter(xy[f, 0], xy[f, 1], c=values, s=size, marker="s", linewidths=0,
+        sizes = size
+        h = data["arrays"].get("h")
+        if h is not None and f.any():  # a refined run: each level's squares of its own Δx
+            scale = h[f] / h[f].max()
+            sizes = ((side_px * scale + 1.0) * 72.0 / fig.dpi) ** 2
+        sc = ax.scatter(xy[f, 0], xy[f, 1], c=values, s=sizes, marker="s", linewidths=0,
                         cmap=cmap, vmin=vmin, vmax=vmax)
         fig.colorbar(sc, cax=cax, label=f"{label} [{unit}]", extend="both")
     else:
