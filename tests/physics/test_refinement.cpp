@@ -233,7 +233,8 @@ TEST(Refinement, ZoneCarriedByAnOscillatingCylinder) {
   const Case c = shipped_case("oscillating_cylinder",
                               {"resolution.dx=0.02", "time.end=3.0", "output.vtk=false",
                                R"(refinement=[{shape="circle", center=[0.3, 0.3], radius=0.2, body="cylinder"}])"});
-  if (dp::testing::tiny()) return dp::testing::expect_sane_run(c);
+  // Tiny: at its own Δx (coarser, the zone would not hold the cylinder by a support).
+  if (dp::testing::tiny()) return dp::testing::expect_sane_run(c, 1.0, 5);
   Simulation<2> sim(c);
   ASSERT_EQ(sim.levels().count(), 2);
   ASSERT_EQ(sim.body_state().bodies.size(), 1u);
