@@ -3,6 +3,8 @@
 // tiny runs of the sanitizer build.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <fmt/format.h>
 
 #include "deltaplus/bodies/rigid_body.hpp"
@@ -132,6 +135,44 @@ inline void expect_sane_run(const Case& c, double coarsen = 2.0, int steps = 20)
     expect_sane_run_in<3>(coarse, steps);
   else
     expect_sane_run_in<2>(coarse, steps);
+}
+
+/// Position of the surge front: the furthest active fluid particle along x that still has
+/// four neighbours of its set (a lone droplet ahead of the front does not count).
+inline double surge_front(const State<2>& s) {
+  double front = 0.0;
+  const auto& f = s.fluid;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (f.is_passive(i) || f.pos[i].x() <= front) continue;
+    int n = 0;
+    s.fluid_grid.for_each_neighbor(f.pos, f.pos[i], [&](std::uint32_t, const Vec<2>&, double) { ++n; });
+    if (n >= 4) front = f.pos[i].x();
+  }
+  return front;
+}
+
+/// The same over every level of a refined run.
+inline double surge_front(const Simulation<2>& sim) {
+  double front = 0.0;
+  for (int k = 0; k < sim.levels().count(); ++k) front = std::max(front, surge_front(sim.levels().level(k)));
+  return front;
+}
+
+/// The least-squares fit F = −m_a ẍ − c ẋ + F0 of rows (ẍ, ẋ, 1, F) of a body in prescribed
+/// harmonic motion: m_a, c, F0 and the rms residual as a fraction of max |F|.
+struct HarmonicForceFit {
+  double added_mass = 0.0, damping = 0.0, offset = 0.0, residual = 0.0;
+};
+inline HarmonicForceFit fit_harmonic_force(const std::vector<std::array<double, 4>>& rows) {
+  Eigen::MatrixXd M(rows.size(), 3);
+  Eigen::VectorXd F(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    M.row(k) << rows[k][0], rows[k][1], rows[k][2];
+    F[k] = rows[k][3];
+  }
+  const Eigen::Vector3d coef = M.colPivHouseholderQr().solve(F);
+  const double residual = (F - M * coef).norm() / std::sqrt(static_cast<double>(rows.size())) / F.cwiseAbs().maxCoeff();
+  return {-coef[0], -coef[1], coef[2], residual};
 }
 
 }  // namespace dp::testing

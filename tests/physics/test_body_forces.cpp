@@ -45,25 +45,19 @@ TEST(BodyForces, OscillatingCylinderAddedMassMatchesPotentialTheory) {
     worst_viscous = std::max(worst_viscous, std::abs(b.loads.viscous.x()));
     if (t >= 1.5) rows.push_back({-A * w * w * std::sin(w * t), A * w * std::cos(w * t), 1.0, b.force().x()});
   }
-  Eigen::MatrixXd M(rows.size(), 3);
-  Eigen::VectorXd F(rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    M.row(k) << rows[k][0], rows[k][1], rows[k][2];
-    F[k] = rows[k][3];
-  }
-  const Eigen::Vector3d coef = M.colPivHouseholderQr().solve(F);
-  const double area = std::numbers::pi * a * a, Ca = -coef[0] / (1000.0 * area), c = -coef[1];
+  const auto fit = dp::testing::fit_harmonic_force(rows);
+  const double area = std::numbers::pi * a * a, Ca = fit.added_mass / (1000.0 * area), c = fit.damping;
   const double Ca_theory =
       dp::testing::interpolate(dp::testing::reference_table("added_mass_circle_in_square.txt"), a / 0.3);
   const double nu_alpha = 0.02 * 2 * dx * 20.0 / 8;
-  const double residual = (F - M * coef).norm() / std::sqrt(static_cast<double>(rows.size())) / F.cwiseAbs().maxCoeff();
+  const double residual = fit.residual;
   std::cout << "  C_a = " << Ca << " (potential flow " << Ca_theory << "), c = " << c
-            << " N s/m² = " << c / (8 * std::numbers::pi * 1000.0 * nu_alpha) << " × 8π ρ0 ν_α = " << c / (-coef[0] * w)
-            << " m_a ω, F0 = " << coef[2] << " N/m, rms residual " << residual << " of max |F|\n";
+            << " N s/m² = " << c / (8 * std::numbers::pi * 1000.0 * nu_alpha) << " × 8π ρ0 ν_α = " << c / (fit.added_mass * w)
+            << " m_a ω, F0 = " << fit.offset << " N/m, rms residual " << residual << " of max |F|\n";
   EXPECT_NEAR(Ca / Ca_theory, 1.0, 0.06);
   EXPECT_EQ(worst_viscous, 0.0) << "free-slip: no viscous force";
   EXPECT_GT(c, 0.0) << "the fluid dissipates energy";
-  EXPECT_LT(c / (-coef[0] * w), 0.4);
+  EXPECT_LT(c / (fit.added_mass * w), 0.4);
   EXPECT_LT(residual, 0.05) << "the force is harmonic, in phase with the acceleration";
 }
 
@@ -168,16 +162,10 @@ PlateFit oscillating_plate(int k, bool one_sided) {
     if (t >= 1.5)
       rows.push_back({-A * w * w * std::sin(w * t), A * w * std::cos(w * t), 1.0, sim.state().bodies[0].force().y()});
   }
-  Eigen::MatrixXd M(rows.size(), 3);
-  Eigen::VectorXd F(rows.size());
-  for (std::size_t q = 0; q < rows.size(); ++q) {
-    M.row(q) << rows[q][0], rows[q][1], rows[q][2];
-    F[q] = rows[q][3];
-  }
-  const Eigen::Vector3d coef = M.colPivHouseholderQr().solve(F);
+  const auto fit = dp::testing::fit_harmonic_force(rows);
   PlateFit f;
-  f.Ca = -coef[0] / (1000.0 * std::numbers::pi * a * a);
-  f.damping = -coef[1] / (-coef[0] * w);
+  f.Ca = fit.added_mass / (1000.0 * std::numbers::pi * a * a);
+  f.damping = fit.damping / (fit.added_mass * w);
   f.Ca_theory = dp::testing::interpolate(
       dp::testing::reference_table("added_mass_rectangle_in_square.txt", "[a/B = 0.3333]"), 0.5 * k * dx / a);
   const auto leaks = dp::fluid_inside_bodies(sim.state());

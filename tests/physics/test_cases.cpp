@@ -35,20 +35,6 @@ void expect_hydrostatic(Simulation<D>& sim, double H, double tolerance) {
   }
 }
 
-/// Position of the surge front: the furthest fluid particle along x that still has fluid
-/// neighbours (a lone droplet ahead of the front does not count).
-double surge_front(const State<2>& s) {
-  double front = 0.0;
-  const auto& f = s.fluid;
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    if (f.pos[i].x() <= front) continue;
-    int n = 0;
-    s.fluid_grid.for_each_neighbor(f.pos, f.pos[i], [&](std::uint32_t, const Vec<2>&, double) { ++n; });
-    if (n >= 4) front = f.pos[i].x();
-  }
-  return front;
-}
-
 }  // namespace
 
 // tier: verification
@@ -86,7 +72,7 @@ TEST(Cases, DamBreakSurgeFrontMartinMoyce) {
   double worst = 0.0;
   for (double T : {1.0, 1.5, 2.0, 2.5}) {
     sim.run_until(T / T_scale);
-    const double Z = surge_front(sim.state()) / a;
+    const double Z = dp::testing::surge_front(sim.state()) / a;
     const double Z_exp = interpolate(mm, T);
     std::cout << "  T = " << T << ": Z = " << Z << ", Martin & Moyce " << Z_exp << "\n";
     worst = std::max(worst, std::abs(Z - Z_exp) / Z_exp);

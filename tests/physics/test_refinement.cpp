@@ -7,8 +7,6 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
-
-#include <Eigen/Dense>
 #include <iostream>
 
 #include "case_runner.hpp"
@@ -70,6 +68,7 @@ TEST(Refinement, HydrostaticTankWithARefinedBoxIsNoWorseThanUniform) {
   ASSERT_EQ(sim.levels().count(), 2);
   EXPECT_GT(sim.levels().level(1).ghosts.size(), 0u) << "the fine level has the floor's ghosts at its spacing";
   const double m0 = all_levels(sim).total_mass;
+  const std::size_t n_fine = sim.levels().level(1).fluid.size();
   sim.run_until(refined.time.end);
   const auto [e_uniform, u_uniform] = hydrostatic_error(uniform, 1.0);
   const auto [e_refined, u_refined] = hydrostatic_error(sim, 1.0);
@@ -79,7 +78,7 @@ TEST(Refinement, HydrostaticTankWithARefinedBoxIsNoWorseThanUniform) {
   EXPECT_LE(u_refined, 1.05 * u_uniform);
   EXPECT_LT(u_refined, 0.01 * std::sqrt(g * 1.0)) << "the fluid must come to rest";
   // Still water: no particle crosses the interface, no split, no removal; the active mass stays.
-  EXPECT_EQ(sim.levels().stats().splits, 0u);
+  EXPECT_EQ(sim.levels().level(1).fluid.size(), n_fine) << "no split and no removal in the whole run";
   EXPECT_NEAR(all_levels(sim).total_mass, m0, 1e-9 * m0);
 }
 
@@ -141,23 +140,6 @@ max = [0.65, 0.65]
   EXPECT_NEAR(level0_all, 2500 * m_coarse, 1e-9) << "the coarse level keeps every mother";
 }
 
-/// The surge front: the furthest active particle along x, of any level, with four neighbours
-/// of its level within its support (a lone droplet ahead of the front does not count).
-double surge_front(const Simulation<2>& sim) {
-  double front = 0.0;
-  for (int k = 0; k < sim.levels().count(); ++k) {
-    const auto& s = sim.levels().level(k);
-    const auto& f = s.fluid;
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      if (f.is_passive(i) || f.pos[i].x() <= front) continue;
-      int n = 0;
-      s.fluid_grid.for_each_neighbor(f.pos, f.pos[i], [&](std::uint32_t, const Vec<2>&, double) { ++n; });
-      if (n >= 4) front = f.pos[i].x();
-    }
-  }
-  return front;
-}
-
 // tier: validation
 TEST(Refinement, SurgeFrontCrossesALevelBoundary) {
   // Martin & Moyce's column (a = 1 m, n² = 2) at a/Δx = 20 with the floor downstream of
@@ -179,7 +161,7 @@ TEST(Refinement, SurgeFrontCrossesALevelBoundary) {
     std::vector<double> z;
     for (double T : {2.0, 2.5}) {
       sim.run_until(T / T_scale);
-      z.push_back(surge_front(sim));
+      z.push_back(dp::testing::surge_front(sim));
     }
     return z;
   };
@@ -207,11 +189,9 @@ TEST(Refinement, OneAndTwoThreadsGiveTheSameBits) {
     for (int k = 0; k < (dp::testing::tiny() ? 5 : 60); ++k) EXPECT_TRUE(sim.advance(10.0).empty());
     set_threads(before);
     std::vector<double> x;
-    std::size_t splits = 0;
     for (int k = 0; k < sim.levels().count(); ++k)
       for (const auto& p : sim.levels().level(k).fluid.pos) x.insert(x.end(), {p.x(), p.y()});
-    splits = sim.levels().level(1).fluid.size();
-    return std::pair{x, splits};
+    return std::pair{x, sim.levels().level(1).fluid.size()};
   };
   const auto [one, n1] = run(1);
   const auto [two, n2] = run(2);
@@ -248,18 +228,12 @@ TEST(Refinement, ZoneCarriedByAnOscillatingCylinder) {
     const double t = sim.state().time;
     if (t >= 1.5) rows.push_back({-A * w * w * std::sin(w * t), A * w * std::cos(w * t), 1.0, b.force().x()});
   }
-  Eigen::MatrixXd M(rows.size(), 3);
-  Eigen::VectorXd F(rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    M.row(k) << rows[k][0], rows[k][1], rows[k][2];
-    F[k] = rows[k][3];
-  }
-  const Eigen::Vector3d coef = M.colPivHouseholderQr().solve(F);
-  const double Ca = -coef[0] / (1000.0 * std::numbers::pi * a * a);
+  const auto fit = dp::testing::fit_harmonic_force(rows);
+  const double Ca = fit.added_mass / (1000.0 * std::numbers::pi * a * a);
   const double Ca_theory =
       dp::testing::interpolate(dp::testing::reference_table("added_mass_circle_in_square.txt"), a / 0.3);
-  const double residual = (F - M * coef).norm() / std::sqrt(static_cast<double>(rows.size())) / F.cwiseAbs().maxCoeff();
-  std::cout << "  C_a = " << Ca << " (potential flow " << Ca_theory << "), c/(m_a ω) = " << -coef[1] / (-coef[0] * w)
+  const double residual = fit.residual;
+  std::cout << "  C_a = " << Ca << " (potential flow " << Ca_theory << "), c/(m_a ω) = " << fit.damping / (fit.added_mass * w)
             << ", rms residual " << residual << " of max |F|, " << splits << " mothers split\n";
   EXPECT_GT(splits, 0u) << "the moving zone must reach new fluid";
   EXPECT_NEAR(Ca / Ca_theory, 1.0, 0.06);

@@ -881,7 +881,6 @@ LevelSet<D> build_levels(const Case& c) {
   out.states.push_back(build_state<D>(c));
   place_zones<D>(c, out.states[0].bodies, ref, problems);
   if (!problems.empty()) throw CaseErrors(problems);
-  const Box<D>& domain = out.states[0].domain;
   for (int k = 1; k <= L; ++k) {
     const auto& bands = ref.bands[static_cast<std::size_t>(k - 1)];
     Case ck = c;
