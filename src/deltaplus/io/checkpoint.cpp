@@ -339,7 +339,8 @@ void write_checkpoint(const std::filesystem::path& dir, const State<D>& s, const
 namespace {
 /// A level's sections into s (level 0: the tags of an unrefined run).
 template <int D>
-void decode_level(const CheckpointFile& f, State<D>& s, StepStats& stats, int level) {
+void decode_level(const CheckpointFile& f, State<D>& s, StepStats& stats, int level, bool fluid_only = false,
+                  std::vector<RigidBody<D>>* bodies_to = nullptr) {
   auto tag = [level](std::string_view t) { return level_tag(t, level); };
   {
     Reader r(f.section(tag("STAT")), f.source() + " " + tag("STAT"));
@@ -357,6 +358,23 @@ void decode_level(const CheckpointFile& f, State<D>& s, StepStats& stats, int le
     s.fluid.spacing = r.get<double>();
     get_arrays(r, s.fluid, "the fluid");
     r.done();
+  }
+  // Zones changed on resume (Levels::regrid_resumed): the fluid, and the bodies of the
+  // checkpoint's body level for the case's; the ghosts are those the case built, re-sorted.
+  if (fluid_only) {
+    bool consistent = true;
+    s.fluid.for_each_array([&](auto& a) { consistent = consistent && (a.empty() || a.size() == s.fluid.size()); });
+    if (!consistent) throw CheckpointError(fmt::format("{}: arrays of different lengths", f.source()));
+    s.fluid_grid.built_pos = s.fluid.pos;
+    s.ghost_grid.built_pos = s.ghosts.pos;
+    if (bodies_to == nullptr || !f.has(tag("BODY"))) return;
+    Reader r(f.section(tag("BODY")), f.source() + " " + tag("BODY"));
+    const auto n = r.get<std::uint64_t>();
+    if (n != bodies_to->size())
+      throw CheckpointError(fmt::format("{}: {} bodies, the case has {}", f.source(), n, bodies_to->size()));
+    for (auto& body : *bodies_to) body.for_each_state([&](double& v) { v = r.get<double>(); });
+    r.done();
+    return;
   }
   {
     Reader r(f.section(tag("GHOS")), f.source() + " " + tag("GHOS"));
@@ -397,8 +415,15 @@ void decode_level(const CheckpointFile& f, State<D>& s, StepStats& stats, int le
 
 }  // namespace
 
+int checkpoint_levels(const CheckpointFile& f) {
+  if (!f.has("APRI")) return 1;
+  Reader r(f.section("APRI"), f.source() + " APRI");
+  return static_cast<int>(r.get<std::uint64_t>()) + 1;
+}
+
 template <int D>
-void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, RunCursor& cursor) {
+void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, RunCursor& cursor, bool fluid_only,
+                       std::vector<RigidBody<D>>* bodies_to) {
   if (f.dimension() != D)
     throw CheckpointError(fmt::format("{}: a {}D checkpoint, the case is {}D", f.source(), f.dimension(), D));
   {
@@ -416,7 +441,7 @@ void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, R
     cursor.frame = r.get<std::int64_t>();
     r.done();
   }
-  decode_level<D>(f, s, stats, 0);
+  decode_level<D>(f, s, stats, 0, fluid_only, bodies_to);
   if (f.has("OPEN")) {
     Reader r(f.section("OPEN"), f.source() + " OPEN");
     s.open.for_each_state([&](auto& v) { v = r.get<std::remove_reference_t<decltype(v)>>(); });
@@ -445,7 +470,7 @@ void decode_finer_levels(const CheckpointFile& f, RestoredLevels<D>& finer) {
   finer.stats.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     auto& s = *finer.states[k];
-    decode_level<D>(f, s, finer.stats[k], static_cast<int>(k) + 1);
+    decode_level<D>(f, s, finer.stats[k], static_cast<int>(k) + 1, finer.fluid_only, k + 1 == n ? finer.bodies_to : nullptr);
   }
 }
 
@@ -516,7 +541,9 @@ template std::string encode_checkpoint<3>(const State<3>&, const StepStats&, con
                                           const CheckpointLevels<3>*);
 template void decode_finer_levels<2>(const CheckpointFile&, RestoredLevels<2>&);
 template void decode_finer_levels<3>(const CheckpointFile&, RestoredLevels<3>&);
-template void decode_checkpoint<2>(const CheckpointFile&, State<2>&, StepStats&, RunCursor&);
-template void decode_checkpoint<3>(const CheckpointFile&, State<3>&, StepStats&, RunCursor&);
+template void decode_checkpoint<2>(const CheckpointFile&, State<2>&, StepStats&, RunCursor&, bool,
+                                   std::vector<RigidBody<2>>*);
+template void decode_checkpoint<3>(const CheckpointFile&, State<3>&, StepStats&, RunCursor&, bool,
+                                   std::vector<RigidBody<3>>*);
 
 }  // namespace dp

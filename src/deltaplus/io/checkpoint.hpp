@@ -98,13 +98,22 @@ struct CheckpointLevels {
   std::vector<StepStats> stats;
   std::vector<std::int64_t> next_id;
 };
-/// The same to load into: states built from the same case.
+/// The same to load into: states built from the same case. With other zones than the
+/// checkpoint's (Levels::regrid_resumed), `states` holds the checkpoint's levels 1… (as many as
+/// both have), `fluid_only` loads their fluid alone (their ghosts stay those the case built:
+/// a level's wall ghosts follow its zones), and `bodies_to` takes the bodies of the
+/// checkpoint's finest level (its body level), for the case's body level.
 template <int D>
 struct RestoredLevels {
   std::vector<State<D>*> states;
   std::vector<StepStats> stats;
   std::vector<std::int64_t> next_id;
+  bool fluid_only = false;
+  std::vector<RigidBody<D>>* bodies_to = nullptr;
 };
+
+/// How many levels the run of a checkpoint had (1: unrefined).
+int checkpoint_levels(const CheckpointFile& f);
 
 /// The bytes of a checkpoint of `s` (level 0) and the finer levels of a refined run.
 template <int D>
@@ -112,9 +121,12 @@ std::string encode_checkpoint(const State<D>& s, const StepStats& stats, const R
                               const std::string& case_toml, const CheckpointLevels<D>* finer = nullptr);
 
 /// Load a checkpoint into `s`, a State built from the same case (its particle counts and
-/// array layout must match; throws CheckpointError naming what differs).
+/// array layout must match; throws CheckpointError naming what differs). `fluid_only` and
+/// `bodies_to`: as in RestoredLevels, for level 0 (bodies_to where level 0 is the
+/// checkpoint's finest level).
 template <int D>
-void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, RunCursor& cursor);
+void decode_checkpoint(const CheckpointFile& f, State<D>& s, StepStats& stats, RunCursor& cursor,
+                       bool fluid_only = false, std::vector<RigidBody<D>>* bodies_to = nullptr);
 
 /// Write the checkpoint of `s` as DIR/checkpoint.bin, streamed (no copy of the state is
 /// built in memory), with the rotation of write_checkpoint_file.
@@ -124,7 +136,8 @@ void write_checkpoint(const std::filesystem::path& dir, const State<D>& s, const
                       const CheckpointLevels<D>* finer = nullptr);
 
 /// The finer levels of a refined run from a checkpoint (after decode_checkpoint of level 0);
-/// throws CheckpointError when the checkpoint has another number of levels.
+/// throws CheckpointError when the checkpoint has another number of levels than
+/// finer.states + 1.
 template <int D>
 void decode_finer_levels(const CheckpointFile& f, RestoredLevels<D>& finer);
 

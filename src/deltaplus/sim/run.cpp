@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <chrono>
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <string_view>
 
 #include "deltaplus/bodies/coupling.hpp"
 #include "deltaplus/case/case_error.hpp"
@@ -337,30 +339,51 @@ CheckpointFile open_checkpoint(const fs::path& dir) {
   throw CaseErrors(std::move(problems));
 }
 
+/// Levels of the case's run (1: unrefined).
+int case_levels(const Case& c) {
+  int L = 0;
+  for (const auto& z : c.refinement) L = std::max(L, z.level);
+  return L + 1;
+}
+
+/// A change of the refinement zones (geometry, level, new zones) that keeps every level of the
+/// checkpoint's run: the resumed run brings the levels to the new zones (Levels::regrid_resumed).
+bool changes_zones(const CaseChange& ch, const Case& c, int stored_levels) {
+  return ch.key.rfind("refinement[", 0) == 0 && case_levels(c) >= stored_levels;
+}
+
 /// Refuse a checkpoint whose case differs from `case_text`, naming every changed key, unless
-/// `force` and every change is safe (change_is_safe); warn about the accepted ones.
-void check_resumable(const CheckpointFile& f, const std::string& case_text, bool force) {
+/// `force` and every change is safe (change_is_safe) or changes the zones (changes_zones);
+/// warn about the accepted ones. Returns whether the zones changed.
+bool check_resumable(const CheckpointFile& f, const Case& c, const std::string& case_text, bool force) {
   if (f.meta("program_version") != DELTAPLUS_VERSION)
     fmt::print(stderr, "warning: {} was written by deltaplus {}, this is {}: the run continues, but not bit for bit\n",
                f.source(), f.meta("program_version"), DELTAPLUS_VERSION);
   const auto changes = case_changes(f.case_toml(), case_text);
-  if (changes.empty()) return;
-  bool all_safe = true;
-  for (const auto& ch : changes) all_safe = all_safe && change_is_safe(ch.key);
+  if (changes.empty()) return false;
+  const int stored = checkpoint_levels(f);
+  auto safe = [&](const CaseChange& ch) { return change_is_safe(ch.key) || changes_zones(ch, c, stored); };
+  const bool all_safe = std::all_of(changes.begin(), changes.end(), safe);
   auto value = [](const std::string& v) { return v.empty() ? std::string("(absent)") : v; };
   if (force && all_safe) {
     for (const auto& ch : changes)
       fmt::print(stderr, "warning: resuming with {} = {} (the checkpoint's case has {})\n", ch.key, value(ch.new_value),
                  value(ch.old_value));
-    return;
+    return std::any_of(changes.begin(), changes.end(), [&](const CaseChange& ch) { return changes_zones(ch, c, stored); });
   }
   std::vector<CaseProblem> problems;
-  for (const auto& ch : changes)
+  for (const auto& ch : changes) {
+    std::string why = safe(ch) ? (force ? "" : " (--force accepts this change)")
+                               : " (a resumed run cannot change it, even with --force)";
+    if (!safe(ch) && ch.key.rfind("refinement", 0) == 0)
+      why = fmt::format(
+          " (a resumed run keeps every level of the checkpoint's run, {}; the case has {}: even --force cannot "
+          "remove one)",
+          stored, case_levels(c));
     problems.push_back({f.source(), 0, ch.key,
                         fmt::format("the case differs from the checkpoint's: {} here, {} in the checkpoint{}",
-                                    value(ch.new_value), value(ch.old_value),
-                                    change_is_safe(ch.key) ? (force ? "" : " (--force accepts this change)")
-                                                           : " (a resumed run cannot change it, even with --force)")});
+                                    value(ch.new_value), value(ch.old_value), why)});
+  }
   throw CaseErrors(std::move(problems));
 }
 
@@ -448,38 +471,46 @@ int run_case_d(const Case& c, const RunOptions& opts) {
   const bool resume = !opts.resume_dir.empty();
   const std::string case_text = case_to_toml(c);
   std::optional<CheckpointFile> checkpoint;
+  bool regrid_zones = false;
   if (resume) {
     checkpoint = open_checkpoint(opts.resume_dir);
-    check_resumable(*checkpoint, case_text, opts.force);
+    regrid_zones = check_resumable(*checkpoint, c, case_text, opts.force);
   }
   Simulation<D> sim(c);  // geometry errors surface here, before anything is written
   auto& s = sim.state();
   RunCursor cursor;
+  std::size_t refined_on_resume = 0;  // daughters made for the new zones and levels
+  int stored_levels = 0;
   if (checkpoint) {
-    StepStats stats;
-    try {
-      decode_checkpoint(*checkpoint, s, stats, cursor);
-    } catch (const CheckpointError& e) {
-      throw CaseErrors({{"--resume", 0, "", e.what()}});
-    }
-    sim.integrator().restore(s, stats);
     auto& levels = sim.levels();
+    stored_levels = checkpoint_levels(*checkpoint);
+    // Zones changed or levels added on resume: the levels brought to the case's zones.
+    const bool regrid = regrid_zones || stored_levels < levels.count();
+    StepStats stats;
     RestoredLevels<D> finer;
-    for (int k = 1; k < levels.count(); ++k) finer.states.push_back(&levels.level(k));
+    for (int k = 1; k < std::min(stored_levels, levels.count()); ++k) finer.states.push_back(&levels.level(k));
+    finer.fluid_only = regrid;
+    finer.bodies_to = regrid ? &levels.body_state().bodies : nullptr;
     try {
+      decode_checkpoint(*checkpoint, s, stats, cursor, regrid, regrid && stored_levels == 1 ? finer.bodies_to : nullptr);
       decode_finer_levels(*checkpoint, finer);
     } catch (const CheckpointError& e) {
       throw CaseErrors({{"--resume", 0, "", e.what()}});
     }
-    for (int k = 1; k < levels.count(); ++k) {
-      auto& l = levels.level(k);
-      l.time = s.time;
-      l.dt = levels.level_dt(k, s.dt);
-      l.step = s.step * levels.steps_per_step(k);
-      l.dt_initial = s.dt_initial;
-      levels.integrator(k).restore(l, finer.stats[static_cast<std::size_t>(k - 1)]);
+    if (regrid) {
+      refined_on_resume = levels.regrid_resumed(stored_levels, finer.next_id);
+    } else {
+      sim.integrator().restore(s, stats);
+      for (int k = 1; k < levels.count(); ++k) {
+        auto& l = levels.level(k);
+        l.time = s.time;
+        l.dt = levels.level_dt(k, s.dt);
+        l.step = s.step * levels.steps_per_step(k);
+        l.dt_initial = s.dt_initial;
+        levels.integrator(k).restore(l, finer.stats[static_cast<std::size_t>(k - 1)]);
+      }
+      levels.resume(finer.next_id);
     }
-    levels.resume(finer.next_id);
   }
   const fs::path dir = opts.out_dir;
   prepare_output_dir(dir, resume, static_cast<long>(cursor.frame));
@@ -492,6 +523,9 @@ int run_case_d(const Case& c, const RunOptions& opts) {
 
   say(fmt::format("deltaplus {} — case '{}' ({}D) from {}", DELTAPLUS_VERSION, c.info.name, D, c.file));
   if (checkpoint) say(fmt::format("  resumed from {} at t = {:.6g} s, step {}", checkpoint->source(), s.time, s.step));
+  if (stored_levels > 0 && (regrid_zones || stored_levels < sim.levels().count()))
+    say(fmt::format("  refinement zones changed on resume ({} levels, the checkpoint's run {}): {} daughters made",
+                    sim.levels().count(), stored_levels, refined_on_resume));
   say(particle_summary(s, sim.body_state()));
   if (const std::string r = refinement_summary(sim.levels()); !r.empty()) say(r);
   say(

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "deltaplus/core/rk4.hpp"
+#include "deltaplus/fluid/relaxation.hpp"
 #include "deltaplus/time/state_views.hpp"
 
 namespace dp {
@@ -277,6 +278,83 @@ void Levels<D>::resume(const std::vector<std::int64_t>& next_ids) {
       n.from_finer += code == Passive::from_finer || code == Passive::from_finer_deep;
     }
   }
+}
+
+template <int D>
+RelaxResult Levels<D>::relax_daughters(int k, std::size_t first) {
+  auto& fine = level(k);
+  auto& f = fine.fluid;
+  const ZoneDistance<D> phi = zone_distance(k);
+  const double dx = f.spacing;
+  std::vector<std::size_t> moving;
+  VecField<D> pos, fixed = fine.ghosts.pos;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (i >= first && phi(f.pos[i]) < 0.0 && f.surface[i] == static_cast<std::uint8_t>(SurfaceKind::interior)) {
+      moving.push_back(i);
+      pos.push_back(f.pos[i]);
+    } else {
+      fixed.push_back(f.pos[i]);
+    }
+  }
+  // Inside the zone, and no nearer a ghost than half a spacing (out of walls and bodies).
+  auto allowed = [&](const Vec<D>& x) {
+    if (!(phi(x) < 0.0)) return false;
+    bool clear = true;
+    fine.ghost_grid.for_each_within(fine.ghosts.pos, x, 0.25 * dx * dx,
+                                    [&](std::uint32_t, const Vec<D>&, double) { clear = false; });
+    return clear;
+  };
+  const RelaxSettings settings{0.0, defaults::relax_iterations, defaults::relax_tolerance, 0};
+  const RelaxResult r = relax_particles<D>(pos, fixed, fine.domain, dx, fine.params.h, settings, allowed);
+  for (std::size_t m = 0; m < moving.size(); ++m) f.pos[moving[m]] = pos[m];
+  return r;
+}
+
+template <int D>
+std::size_t Levels<D>::regrid_resumed(int stored, const std::vector<std::int64_t>& next_ids) {
+  if (stored < 1 || stored > count()) throw std::logic_error("regrid_resumed: more levels loaded than the run has");
+  for (std::size_t k = 0; k + 1 < static_cast<std::size_t>(stored) && k < next_ids.size(); ++k)
+    next_id_[k + 1] = next_ids[k];
+  const auto& s0 = level(0);
+  for (int k = 1; k < count(); ++k) {
+    auto& s = level(k);
+    s.time = s0.time;
+    s.step = s0.step * steps_per_step(k);
+    s.dt_initial = s0.dt_initial;
+  }
+  place_body_ghosts(body_state());
+  std::size_t made = 0;
+  for (int k = 1; k < count(); ++k) {
+    auto& coarse = level(k - 1);
+    auto& fine = level(k);
+    integrator(k - 1).refresh_grids(coarse, true);  // the daughters' sources
+    integrator(k).refresh_grids(fine, false);       // its ghosts' grid (keep_passive_off_walls)
+    if (k >= stored) {  // a level the checkpoint lacks: every particle a new daughter
+      fine.fluid.resize(0);
+      next_id_[static_cast<std::size_t>(k)] = 0;
+      coarse.fluid.split.assign(coarse.fluid.size(), 0);
+    }
+    const ZoneDistance<D> phi = zone_distance(k);
+    const auto& bands = refinement_.bands[static_cast<std::size_t>(k - 1)];
+    remove_beyond_band(fine.fluid, phi, bands);
+    const std::size_t born = fine.fluid.size();
+    made += (std::size_t{1} << D) *
+            split_mothers(coarse.fluid, fine.fluid, phi, bands, fine.domain, next_id_[static_cast<std::size_t>(k)]);
+    keep_passive_off_walls(fine.fluid, fine.ghosts, fine.ghost_grid, born, false);
+    relax_daughters(k, born);
+    // The new daughters' mothers lie where level k − 1 was active (outside the checkpoint's
+    // zones of level k, or there were none): the fit (and the band's passive particles').
+    interpolate_passive(fine.fluid, from_coarser_codes, coarse.fluid,
+                        coarse.fluid_grid, coarse.params.kernel, false);
+    for (std::size_t i = born; i < fine.fluid.size(); ++i) fine.fluid.vol[i] = fine.fluid.mass[i] / fine.fluid.rho[i];
+    // Active inside its zones, as sources of level k + 1's new daughters (finer zones not yet
+    // taken into account: initialise() below sets every level's state).
+    update_activity<D>(fine.fluid, &phi, bands.guard, nullptr, 0.0);
+    integrator(k).particles_changed(fine);
+  }
+  for (int k = 0; k < count(); ++k) integrator(k).particles_changed(level(k));
+  initialise();
+  return made;
 }
 
 template class Levels<2>;

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "deltaplus/fluid/relaxation.hpp"
 #include "deltaplus/model/refinement.hpp"
 #include "deltaplus/model/state.hpp"
 #include "deltaplus/refinement/apr.hpp"
@@ -63,6 +64,19 @@ class Levels {
   /// and the counts of the loaded particles.
   void resume(const std::vector<std::int64_t>& next_ids);
 
+  /// A run resumed with other refinement zones than its checkpoint's, or more levels
+  /// (deltaplus run --resume --force with zones changed or added): levels 0 … stored − 1 were
+  /// loaded (their integrators not restored), the others are empty. Each level k ≥ 1, coarse
+  /// to fine, is brought to its zones as a moving zone would be, at once: its particles
+  /// beyond the removal band go; every level-(k−1) particle within the split band that has no
+  /// daughters yet gets 2^D (a quarter of its mass each, exact); the new daughters are relaxed
+  /// (relax_daughters) and take ρ and u from level k − 1 by the fit of the passive particles
+  /// (interpolate_passive: exact for quadratic fields) instead of their mother's values. Then
+  /// every level is initialised as at t = 0 (rates, free surface, active/passive state, the
+  /// passive fields, Δt). The bodies (already on the body level) and their ghosts are placed at
+  /// the loaded time. Returns the daughters made.
+  std::size_t regrid_resumed(int stored, const std::vector<std::int64_t>& next_ids);
+
   [[nodiscard]] int count() const { return static_cast<int>(states_.size()); }
   [[nodiscard]] State<D>& level(int k) { return states_[static_cast<std::size_t>(k)]; }
   [[nodiscard]] const State<D>& level(int k) const { return states_[static_cast<std::size_t>(k)]; }
@@ -86,6 +100,13 @@ class Levels {
   /// `all` (the last stage).
   void interpolate(bool with_surface, bool all);
   void count_levels();
+  /// regrid_resumed: level k's new daughters (from `first` on) inside its zones, placed at the quarters of
+  /// mothers that the flow and the shifting moved off their lattice (two daughters of
+  /// neighbouring mothers can lie much nearer than Δx_k), relaxed to an even distribution
+  /// (fluid/relaxation.hpp, no noise) among its other particles and ghosts, which stay put,
+  /// as do daughters at a free surface. Unrelaxed they make a field of density noise that
+  /// tears the flow within tens of steps (a Taylor–Green band: 12 % velocity error after 0.01 s).
+  RelaxResult relax_daughters(int k, std::size_t first);
   /// Per-level Δt: one step of level k, then two of level k + 1 (recursively).
   void step_level(int k);
 
