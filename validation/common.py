@@ -32,7 +32,7 @@ def run_case(args, case, out_dir, sets=(), guard_stop_ok=False):
     """Run `deltaplus run case --out out_dir --set ...` (skipped with --reuse if done). With
     `guard_stop_ok`, a run the guard stopped (exit status 3: unstable, the last good state
     kept) is returned for analysis like a finished one (`reached_end` tells them apart)."""
-    if args.reuse and os.path.exists(os.path.join(out_dir, "particles.pvd")):
+    if args.reuse and (os.path.exists(os.path.join(out_dir, "particles.pvd")) or finished(out_dir)):
         return out_dir
     cmd = [args.deltaplus, "run", case, "--out", out_dir, "--quiet"]
     for s in sets:
@@ -42,6 +42,15 @@ def run_case(args, case, out_dir, sets=(), guard_stop_ok=False):
     if rc != 0 and not (guard_stop_ok and rc == 3):
         raise subprocess.CalledProcessError(rc, cmd)
     return out_dir
+
+
+def finished(run_dir):
+    """Whether run.log holds a run's closing summary (a run without VTK output, done)."""
+    log = os.path.join(run_dir, "run.log")
+    if not os.path.exists(log):
+        return False
+    with open(log) as f:
+        return " s wall clock (" in f.read()
 
 
 def reached_end(run_dir, end):

@@ -14,9 +14,12 @@ run against the uniform runs at its coarse and at its fine spacing.
    drag and lift histories are.
 4. Unless --quick: flow past a circular cylinder at Re = 100 in a channel 36 D wide (blockage
    2.8 %), D/Δx = 6 in the far field, two nested boxes (D/Δx = 12 over the near wake, 24 around
-   the cylinder and the near wake): C_D, C_L' and St from t = 70 s to 100 s (the shedding
-   starts later than in the uniform runs: at t = 46 s its lift amplitude is still growing; a
-   run to t = 46 s took 73 min on 2 busy cores).
+   the cylinder and the near wake), from rest to t = 80 s: C_D, C_L' and St over the whole
+   lift cycles of t = 50–80 s. Then that run continued from its checkpoint with a fourth
+   level about the cylinder (D/Δx = 48; the zones changed on resume, docs/theory.md) to
+   t = 110 s, statistics over t = 90–110 s; then continued at Re = 200 (ν halved on resume)
+   to t = 140 s, statistics over t = 120–140 s. Each with the cost against a uniform run at
+   its finest spacing (run.log) and its wall clock per simulated second. Hours on 2 cores.
 
 Writes refinement.md."""
 import os
@@ -92,20 +95,48 @@ def dambreak(args, out):
     return rows
 
 
-def cylinder_sets(end):
-    """cylinder_re100 in the 36 D channel, D/Δx = 6 / 12 / 24."""
+ZONES_24 = ('refinement=[{name="wake", shape="box", min=[-2.0, -3.0], max=[9.0, 3.0]}, '
+            '{name="near", level=2, shape="box", min=[-0.9, -1.5], max=[6.0, 1.5]}]')
+# D/Δx = 48 about the cylinder: the near box reaches further upstream (a level-3 zone must lie
+# inside it by its split band and a level-2 support, and hold the cylinder by a level-2
+# support), and the wake box with it.
+ZONES_48 = ('refinement=[{name="wake", shape="box", min=[-2.7, -3.0], max=[9.0, 3.0]}, '
+            '{name="near", level=2, shape="box", min=[-1.5, -1.5], max=[6.0, 1.5]}, '
+            '{name="body", level=3, shape="box", min=[-0.8, -0.8], max=[2.0, 0.8]}]')
+
+
+def cylinder_sets(end, zones=ZONES_24):
+    """cylinder_re100 in the 36 D channel, D/Δx = 6 / 12 / 24 (or `zones`)."""
     return ["resolution.dx=0.16666666666666666", "domain.min=[-5.0, -18.0]", "domain.max=[12.0, 18.0]",
             "fluid.0.min=[-5.0, -18.0]", "fluid.0.max=[12.0, 18.0]", f"time.end={end}", "time.output_interval=2.0",
-            'output.snapshots="none"', "output.vtk=false",
-            'refinement=[{name="wake", shape="box", min=[-2.0, -3.0], max=[9.0, 3.0]}, '
-            '{name="near", level=2, shape="box", min=[-0.9, -1.5], max=[6.0, 1.5]}]']
+            'output.snapshots="none"', "output.vtk=false", zones]
+
+
+def continue_case(args, case, src, out_dir, sets):
+    """The run in `src` continued in `out_dir` (a copy) with `sets` accepted by --force:
+    refinement zones changed on resume (docs/theory.md), another viscosity, a later end."""
+    import shutil
+    import subprocess
+    if not (args.reuse and common.finished(out_dir) and common.reached_end(out_dir, float(
+            next(x for x in sets if x.startswith("time.end=")).split("=")[1]))):
+        shutil.rmtree(out_dir, ignore_errors=True)
+        shutil.copytree(src, out_dir)
+        cmd = [args.deltaplus, "run", case, "--out", out_dir, "--resume", out_dir, "--force", "--quiet"]
+        for x in sets:
+            cmd += ["--set", x]
+        print("  $", " ".join(cmd), flush=True)
+        subprocess.run(cmd, check=True)
+    return out_dir
 
 
 def wall_clock(run):
-    """(steps, seconds) of the run, from its run.log."""
+    """(steps, seconds, simulated seconds) of the run's last part, from its run.log."""
     with open(os.path.join(run, "run.log")) as f:
-        m = re.search(r"(\d+) steps(?: \(to step \d+\))? in ([0-9.]+) s wall clock", f.read())
-    return int(m.group(1)), float(m.group(2))
+        log = f.read()
+    steps, wall = re.findall(r"(\d+) steps(?: \(to step \d+\))? in ([0-9.]+) s wall clock", log)[-1]
+    start = re.findall(r"resumed from .* at t = ([0-9.e+-]+) s", log)
+    end = re.findall(r"about \d+ steps to t = ([0-9.e+-]+) s", log)[-1]
+    return int(steps), float(wall), float(end) - (float(start[-1]) if start else 0.0)
 
 
 def time_steps(args, out):
@@ -120,7 +151,7 @@ def time_steps(args, out):
     cl_g, cl_p = np.interp(t, g["time"], g["cylinder_CL"]), np.interp(t, p["time"], p["cylinder_CL"])
     rows = []
     for mode, label in ((GLOBAL, "one global Δt"), (PER_LEVEL, "per-level Δt")):
-        steps, wall = wall_clock(runs[mode][0])
+        steps, wall, _ = wall_clock(runs[mode][0])
         d = runs[mode][1]
         rows.append([label, f"{steps}", f"{wall:.0f}", f"{np.interp(10.0, d['time'], d['cylinder_CD']):.3f}"])
     rows.append(["largest difference, t = 1–10 s", "", f"{wall_clock(runs[GLOBAL][0])[1] / wall_clock(runs[PER_LEVEL][0])[1]:.2f}× faster",
@@ -128,11 +159,33 @@ def time_steps(args, out):
     return rows
 
 
+def uniform_factor(run, last=True):
+    """How many times as many particle-steps a uniform run at the finest spacing would take,
+    from run.log (its last part's refinement summary)."""
+    with open(os.path.join(run, "run.log")) as f:
+        found = re.findall(r"would take about ([0-9.e+]+) \(([0-9.]+) times as many\)", f.read())
+    return float(found[-1 if last else 0][1])
+
+
 def cylinder(args, out):
-    run = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_24"), cylinder_sets(100))
-    d = common.dpio.read_csv(os.path.join(run, "bodies.csv"))
-    st = cylinder_study.shedding_statistics(d["time"], d["cylinder_CD"], d["cylinder_CL"], 70.0)
-    return [["D/Δx = 6 / 12 / 24, channel 36 D", f"{st['cd']:.3f}", f"{st['cl_amp']:.3f}", f"{st['st']:.4f}"]]
+    """Re = 100 at D/Δx = 24 from rest to t = 80 s; continued at D/Δx = 48 (a level added on
+    resume) to t = 110 s; then at Re = 200 (ν halved on resume) to t = 140 s."""
+    base = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_24"), cylinder_sets(80))
+    fine = continue_case(args, "cylinder_re100", base, os.path.join(out, "cylinder_6_48"),
+                         cylinder_sets(110, ZONES_48))
+    re200 = continue_case(args, "cylinder_re100", fine, os.path.join(out, "cylinder_6_48_re200"),
+                          cylinder_sets(140, ZONES_48) + ["physics.nu=0.005"])
+    rows = []
+    for label, run, t_from, t_to in (("Re = 100, D/Δx = 6 / 12 / 24, t = 50–80 s", base, 50.0, 80.0),
+                                     ("Re = 100, D/Δx = 6 / 12 / 24 / 48, t = 90–110 s", fine, 90.0, 110.0),
+                                     ("Re = 200, D/Δx = 6 / 12 / 24 / 48, t = 120–140 s", re200, 120.0, 140.0)):
+        d = common.dpio.read_csv(os.path.join(run, "bodies.csv"))
+        keep = d["time"] <= t_to + 1e-9
+        st = cylinder_study.shedding_statistics(d["time"][keep], d["cylinder_CD"][keep], d["cylinder_CL"][keep], t_from)
+        _, wall, simulated = wall_clock(run)
+        rows.append([label, f"{st['cd']:.3f}", f"{st['cl_amp']:.3f}", f"{st['st']:.4f}", f"{st['cycles']}",
+                     f"{uniform_factor(run):.1f}", f"{wall / simulated:.0f}"])
+    return rows
 
 
 def main():
@@ -150,7 +203,8 @@ def main():
     if not args.quick:
         common.write_table(md + ".dt", ["cylinder to t = 10 s", "steps of level 0", "wall clock [s]", "C_D at t = 10 s"],
                            time_steps(args, out))
-        common.write_table(md + ".cyl", ["run", "C_D", "C_L'", "St"], cylinder(args, out))
+        common.write_table(md + ".cyl", ["run", "C_D", "C_L'", "St", "lift cycles", "uniform run's particle-steps ×",
+                                         "wall clock per simulated s [s]"], cylinder(args, out))
     with open(md, "a") as f:
         for part in (".tg", ".db", ".dt", ".cyl"):
             if os.path.exists(md + part):

@@ -196,6 +196,7 @@ TEST_F(Checkpoint, CaseChangesNameTheKeys) {
   EXPECT_TRUE(change_is_safe("guard.max_density_error"));
   EXPECT_TRUE(change_is_safe("output.snapshots"));
   EXPECT_TRUE(change_is_safe("checkpoint.every_steps"));
+  EXPECT_TRUE(change_is_safe("physics.nu"));  // another Reynolds number from a developed flow
   EXPECT_FALSE(change_is_safe("physics.c0"));
   EXPECT_FALSE(change_is_safe("time.cfl"));
   EXPECT_FALSE(change_is_safe("walls[0].slip"));

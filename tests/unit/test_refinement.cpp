@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "deltaplus/bodies/coupling.hpp"
 #include "deltaplus/model/refinement.hpp"
 #include "deltaplus/refinement/apr.hpp"
 #include "deltaplus/refinement/zones.hpp"
@@ -271,3 +272,28 @@ TEST(Refinement, InterpolationFromOneOrTwoSourcesIsTheirAverage) {
 }
 
 }  // namespace
+
+// The coarse levels have no body ghosts: their passive particles are kept out of the bodies
+// (bodies/coupling.hpp, keep_out_of_bodies). A circle of radius 0.5 centred at (1, 2), turned
+// by 0.3 rad: a particle inside it (or nearer its surface than the clearance) ends exactly the
+// clearance off the surface on its own radius; one beyond, or not marked, stays put.
+TEST(Refinement, PassiveParticlesAreKeptOutOfBodies) {
+  RigidBody<2> b;
+  b.outline = Shape<2>::make_circle(Vec<2>(0.0, 0.0), 0.5);
+  b.motion.x = Vec<2>(1.0, 2.0);
+  b.motion.theta = 0.3;
+  const double clearance = 0.05;
+  std::vector<Vec<2>> pos = {{1.1, 2.2}, {1.0, 2.52}, {1.0, 2.7}, {0.7, 2.0}, {1.2, 2.0}};
+  const std::vector<std::uint8_t> move = {1, 1, 1, 1, 0};
+  const std::vector<Vec<2>> before = pos;
+  const std::vector<RigidBody<2>> bodies = {b};
+  const std::size_t moved = keep_out_of_bodies<2>(bodies, 0.0, pos, move, clearance);
+  EXPECT_EQ(moved, 3U);
+  for (std::size_t i : {0U, 1U, 3U}) {
+    const Vec<2> r0 = before[i] - b.motion.x, r = pos[i] - b.motion.x;
+    EXPECT_NEAR(r.norm(), 0.5 + clearance, 1e-9) << i;
+    EXPECT_NEAR(r.normalized().dot(r0.normalized()), 1.0, 1e-9) << i;  // along the outward normal
+  }
+  EXPECT_EQ(pos[2], before[2]);  // 0.2 beyond the surface
+  EXPECT_EQ(pos[4], before[4]);  // inside, but not to be moved
+}

@@ -139,15 +139,63 @@ void body_forces(const BodyForcesIn<D>& in, std::span<RigidBody<D>> bodies) {
   }
 }
 
+namespace {
+/// A body's shape in its own frame at time t: its outline, an undulating one's vertices
+/// carried by the bent midline.
+template <int D>
+Shape<D> present_outline(const RigidBody<D>& b, double t) {
+  if constexpr (D == 2) {
+    if (b.undulates())
+      return Shape<D>::make_polygon(bend_points(Midline(b.deformation->wave, t), b.leading_edge, b.outline.vertices));
+  }
+  return b.outline;
+}
+}  // namespace
+
+template <int D>
+std::size_t keep_out_of_bodies(std::span<const RigidBody<D>> bodies, double t, std::span<Vec<D>> pos,
+                               std::span<const std::uint8_t> move, double clearance) {
+  std::size_t moved = 0;
+  for (const auto& b : bodies) {
+    const Shape<D> shape = present_outline(b, t);
+    const Mat<D> R = rotation(b.motion);
+    const Mat<D> Rt = R.transpose();
+    auto signed_distance = [&](const Vec<D>& r) {
+      const double d = shape.distance_to_surface(r);
+      return shape.contains(r) ? -d : d;
+    };
+    const double eps = 1e-3 * clearance;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : moved)
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      if (move[i] == 0) continue;
+      Vec<D> r = Rt * (pos[i] - b.motion.x);
+      if ((r.array() < shape.lo.array() - clearance).any() || (r.array() > shape.hi.array() + clearance).any())
+        continue;
+      double sd = signed_distance(r);
+      if (sd >= clearance) continue;
+      for (int it = 0; it < 4 && sd < clearance; ++it) {
+        Vec<D> n;
+        for (int a = 0; a < D; ++a) {
+          Vec<D> e = Vec<D>::Zero();
+          e[a] = eps;
+          n[a] = signed_distance(r + e) - signed_distance(r - e);
+        }
+        if (!(n.norm() > 0.0)) break;  // on a ridge of the distance (a body's medial axis)
+        r += (clearance - sd) * n / n.norm();
+        sd = signed_distance(r);
+      }
+      pos[i] = b.motion.x + R * r;
+      ++moved;
+    }
+  }
+  return moved;
+}
+
 template <int D>
 Leaks fluid_inside_bodies(std::span<const RigidBody<D>> bodies, std::span<const Vec<D>> fluid_pos, double t) {
   Leaks leaks;
   for (const auto& b : bodies) {
-    Shape<D> shape = b.outline;
-    if constexpr (D == 2) {
-      if (b.undulates())  // the outline's vertices carried by the bent midline
-        shape = Shape<D>::make_polygon(bend_points(Midline(b.deformation->wave, t), b.leading_edge, shape.vertices));
-    }
+    const Shape<D> shape = present_outline(b, t);
     const Mat<D> Rt = rotation(b.motion).transpose();
     for (std::size_t i = 0; i < fluid_pos.size(); ++i) {  // serial: rare hits, deterministic order
       const Vec<D> r = Rt * (fluid_pos[i] - b.motion.x);
@@ -167,7 +215,9 @@ Leaks fluid_inside_bodies(std::span<const RigidBody<D>> bodies, std::span<const 
   template void place_body_ghosts<D>(std::span<const RigidBody<D>>, double, const BodyGhostsIn<D>&, \
                                      const BodyGhostsOut<D>&);                                      \
   template void body_forces<D>(const BodyForcesIn<D>&, std::span<RigidBody<D>>);                    \
-  template Leaks fluid_inside_bodies<D>(std::span<const RigidBody<D>>, std::span<const Vec<D>>, double);
+  template Leaks fluid_inside_bodies<D>(std::span<const RigidBody<D>>, std::span<const Vec<D>>, double);        \
+  template std::size_t keep_out_of_bodies<D>(std::span<const RigidBody<D>>, double, std::span<Vec<D>>,           \
+                                             std::span<const std::uint8_t>, double);
 DELTAPLUS_INSTANTIATE(2)
 DELTAPLUS_INSTANTIATE(3)
 #undef DELTAPLUS_INSTANTIATE

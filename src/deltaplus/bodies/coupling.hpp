@@ -69,4 +69,15 @@ struct Leaks {
 template <int D>
 Leaks fluid_inside_bodies(std::span<const RigidBody<D>> bodies, std::span<const Vec<D>> fluid_pos, double t);
 
+/// A refined run's passive particles of a level coarser than the bodies' (time/levels.hpp):
+/// that level has no body ghosts, and their shifting, which moves particles towards where
+/// their level has fewer, carries them into the empty body (a cylinder's wake run to
+/// t = 80 s put a level-0 particle 0.33 D inside it, whose interpolated density then tripped
+/// the guard). Each particle i with move[i] != 0 inside a body's present shape or nearer its
+/// surface than `clearance` is put at `clearance` from it along the outward normal (the
+/// gradient of the signed distance, by central differences). Returns how many were moved.
+template <int D>
+std::size_t keep_out_of_bodies(std::span<const RigidBody<D>> bodies, double t, std::span<Vec<D>> pos,
+                               std::span<const std::uint8_t> move, double clearance);
+
 }  // namespace dp

@@ -522,8 +522,9 @@ std::vector<CaseChange> case_changes(const std::string& old_toml, const std::str
 }
 
 bool change_is_safe(const std::string& key) {
-  static const char* const safe[] = {"case.description", "time.end", "time.output_interval", "time.probe_interval",
-                                     "output.",          "guard.",   "checkpoint."};
+  // physics.nu: the state stays a valid one; the run goes on at another Reynolds number.
+  static const char* const safe[] = {"case.description", "time.end",    "time.output_interval", "time.probe_interval",
+                                     "output.",          "guard.",      "checkpoint.",          "physics.nu"};
   for (const char* s : safe) {
     const std::string_view p(s);
     if (p.back() == '.' ? key.rfind(p, 0) == 0 : key == p) return true;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "deltaplus/bodies/coupling.hpp"
 #include "deltaplus/core/rk4.hpp"
 #include "deltaplus/fluid/relaxation.hpp"
 #include "deltaplus/time/state_views.hpp"
@@ -73,7 +74,10 @@ void Levels<D>::interpolate(bool with_surface, bool all) {
 
 template <int D>
 void Levels<D>::initialise() {
-  if (refinement_.enabled()) count_levels();
+  if (refinement_.enabled()) {
+    count_levels();
+    keep_passive_out_of_bodies();
+  }
   for (int k = 0; k < count(); ++k) integrators_[static_cast<std::size_t>(k)].initialise(level(k));
   if (!refinement_.enabled()) return;
   interpolate(true, true);
@@ -262,6 +266,19 @@ void Levels<D>::adapt() {
     ScopedTimer t(integrator(0).timers(), Stage::refinement);
     stats_.kept_off_walls += keep_passive_off_walls(s.fluid, s.ghosts, s.ghost_grid, 0, true);
   }
+  ScopedTimer t(integrator(0).timers(), Stage::refinement);
+  stats_.kept_off_walls += keep_passive_out_of_bodies();
+}
+
+template <int D>
+std::size_t Levels<D>::keep_passive_out_of_bodies() {
+  const auto& bs = body_state();
+  std::size_t moved = 0;
+  for (int k = 0; k < refinement_.body_level; ++k) {
+    auto& f = level(k).fluid;
+    moved += keep_out_of_bodies<D>(bs.bodies, bs.time, f.pos, f.passive, 0.5 * f.spacing);
+  }
+  return moved;
 }
 
 template <int D>

@@ -27,7 +27,7 @@ struct RefinementStats {
   std::size_t splits = 0;           ///< mothers split in the last step
   std::size_t removed = 0;          ///< daughters removed in the last step
   InterpolationStats interpolation;  ///< the passive particles of the last stage, all levels
-  std::size_t kept_off_walls = 0;     ///< passive particles moved off a wall after the last step
+  std::size_t kept_off_walls = 0;     ///< passive particles moved off a wall or out of a body after the last step
 };
 
 template <int D>
@@ -100,6 +100,9 @@ class Levels {
   /// `all` (the last stage).
   void interpolate(bool with_surface, bool all);
   void count_levels();
+  /// The passive particles of the levels coarser than the bodies' out of the bodies and half
+  /// their spacing off them (bodies/coupling.hpp, keep_out_of_bodies). Returns how many moved.
+  std::size_t keep_passive_out_of_bodies();
   /// regrid_resumed: level k's new daughters (from `first` on) inside its zones, placed at the quarters of
   /// mothers that the flow and the shifting moved off their lattice (two daughters of
   /// neighbouring mothers can lie much nearer than Δx_k), relaxed to an even distribution
