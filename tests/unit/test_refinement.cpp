@@ -277,6 +277,7 @@ TEST(Refinement, InterpolationFromOneOrTwoSourcesIsTheirAverage) {
 // (bodies/coupling.hpp, keep_out_of_bodies). A circle of radius 0.5 centred at (1, 2), turned
 // by 0.3 rad: a particle inside it (or nearer its surface than the clearance) ends exactly the
 // clearance off the surface on its own radius; one beyond, or not marked, stays put.
+// tier: verification
 TEST(Refinement, PassiveParticlesAreKeptOutOfBodies) {
   RigidBody<2> b;
   b.outline = Shape<2>::make_circle(Vec<2>(0.0, 0.0), 0.5);
