@@ -17,8 +17,8 @@ run against the uniform runs at its coarse and at its fine spacing.
    the cylinder and the near wake), from rest to t = 80 s: C_D, C_L' and St over the whole
    lift cycles of t = 50–80 s. Then that run continued from its checkpoint with a fourth
    level about the cylinder (D/Δx = 48; the zones changed on resume, docs/theory.md) to
-   t = 110 s, statistics over t = 90–110 s; then with a fifth (D/Δx = 96) to t = 125 s,
-   statistics over t = 115–125 s. Each with the cost against a uniform run at
+   t = 110 s, statistics over t = 90–110 s; then continued at Re = 200 (ν halved on resume)
+   to t = 124 s, statistics over t = 112–124 s. Each with the cost against a uniform run at
    its finest spacing (run.log) and its wall clock per simulated second. Hours on 2 cores.
 
 Writes refinement.md."""
@@ -104,13 +104,6 @@ ZONES_48 = ('refinement=[{name="wake", shape="box", min=[-2.7, -3.0], max=[9.0, 
             '{name="near", level=2, shape="box", min=[-1.5, -1.5], max=[6.0, 1.5]}, '
             '{name="body", level=3, shape="box", min=[-0.8, -0.8], max=[2.0, 0.8]}]')
 
-# D/Δx = 96 about the cylinder: the level-3 box grown to hold a level-4 box by its bands.
-ZONES_96 = ('refinement=[{name="wake", shape="box", min=[-2.7, -3.0], max=[9.0, 3.0]}, '
-            '{name="near", level=2, shape="box", min=[-1.5, -1.5], max=[6.0, 1.5]}, '
-            '{name="body", level=3, shape="box", min=[-0.95, -0.95], max=[2.2, 0.95]}, '
-            '{name="wall", level=4, shape="box", min=[-0.65, -0.65], max=[1.2, 0.65]}]')
-
-
 def cylinder_sets(end, zones=ZONES_24):
     """cylinder_re100 in the 36 D channel, D/Δx = 6 / 12 / 24 (or `zones`)."""
     return ["resolution.dx=0.16666666666666666", "domain.min=[-5.0, -18.0]", "domain.max=[12.0, 18.0]",
@@ -141,8 +134,8 @@ def wall_clock(run):
         log = f.read()
     steps, wall = re.findall(r"(\d+) steps(?: \(to step \d+\))? in ([0-9.]+) s wall clock", log)[-1]
     start = re.findall(r"resumed from .* at t = ([0-9.e+-]+) s", log)
-    end = re.findall(r"about \d+ steps to t = ([0-9.e+-]+) s", log)[-1]
-    return int(steps), float(wall), float(end) - (float(start[-1]) if start else 0.0)
+    end = common.dpio.read_csv(os.path.join(run, "diagnostics.csv"))["time"][-1]
+    return int(steps), float(wall), end - (float(start[-1]) if start else 0.0)
 
 
 def time_steps(args, out):
@@ -175,16 +168,16 @@ def uniform_factor(run, last=True):
 
 def cylinder(args, out):
     """Re = 100 at D/Δx = 24 from rest to t = 80 s; continued at D/Δx = 48 (a level added on
-    resume) to t = 110 s; then at D/Δx = 96 (another) to t = 125 s."""
+    resume) to t = 110 s; then at Re = 200 (ν halved on resume) to t = 124 s."""
     base = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_24"), cylinder_sets(80))
     fine = continue_case(args, "cylinder_re100", base, os.path.join(out, "cylinder_6_48"),
                          cylinder_sets(110, ZONES_48))
-    finest = continue_case(args, "cylinder_re100", fine, os.path.join(out, "cylinder_6_96"),
-                           cylinder_sets(125, ZONES_96))
+    re200 = continue_case(args, "cylinder_re100", fine, os.path.join(out, "cylinder_6_48_re200"),
+                          cylinder_sets(124, ZONES_48) + ["physics.nu=0.005"])
     rows = []
-    for label, run, t_from, t_to in (("D/Δx = 6 / 12 / 24, t = 50–80 s", base, 50.0, 80.0),
-                                     ("D/Δx = 6 / 12 / 24 / 48, t = 90–110 s", fine, 90.0, 110.0),
-                                     ("D/Δx = 6 / 12 / 24 / 48 / 96, t = 115–125 s", finest, 115.0, 125.0)):
+    for label, run, t_from, t_to in (("Re = 100, D/Δx = 6 / 12 / 24, t = 50–80 s", base, 50.0, 80.0),
+                                     ("Re = 100, D/Δx = 6 / 12 / 24 / 48, t = 90–110 s", fine, 90.0, 110.0),
+                                     ("Re = 200, D/Δx = 6 / 12 / 24 / 48, t = 112–124 s", re200, 112.0, 124.0)):
         d = common.dpio.read_csv(os.path.join(run, "bodies.csv"))
         keep = d["time"] <= t_to + 1e-9
         st = cylinder_study.shedding_statistics(d["time"][keep], d["cylinder_CD"][keep], d["cylinder_CL"][keep], t_from)
