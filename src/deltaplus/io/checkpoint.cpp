@@ -365,8 +365,6 @@ void decode_level(const CheckpointFile& f, State<D>& s, StepStats& stats, int le
     bool consistent = true;
     s.fluid.for_each_array([&](auto& a) { consistent = consistent && (a.empty() || a.size() == s.fluid.size()); });
     if (!consistent) throw CheckpointError(fmt::format("{}: arrays of different lengths", f.source()));
-    s.fluid_grid.built_pos = s.fluid.pos;
-    s.ghost_grid.built_pos = s.ghosts.pos;
     if (bodies_to == nullptr || !f.has(tag("BODY"))) return;
     Reader r(f.section(tag("BODY")), f.source() + " " + tag("BODY"));
     const auto n = r.get<std::uint64_t>();

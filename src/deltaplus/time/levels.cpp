@@ -367,9 +367,8 @@ std::size_t Levels<D>::regrid_resumed(int stored, const std::vector<std::int64_t
     // Active inside its zones, as sources of level k + 1's new daughters (finer zones not yet
     // taken into account: initialise() below sets every level's state).
     update_activity<D>(fine.fluid, &phi, bands.guard, nullptr, 0.0);
-    integrator(k).particles_changed(fine);
+    // Sorted as a source by the next level's refresh_grids above, and every level by initialise().
   }
-  for (int k = 0; k < count(); ++k) integrator(k).particles_changed(level(k));
   initialise();
   return made;
 }
