@@ -13,13 +13,13 @@ run against the uniform runs at its coarse and at its fine spacing.
    wall-clock time of each (run one after the other, the same threads) and how far apart their
    drag and lift histories are.
 4. Unless --quick: flow past a circular cylinder at Re = 100 in a channel 36 D wide (blockage
-   2.8 %), D/Δx = 6 in the far field, two nested boxes (D/Δx = 12 over the near wake, 24 around
-   the cylinder and the near wake), from rest to t = 80 s: C_D, C_L' and St over the whole
-   lift cycles of t = 50–80 s. Then that run continued from its checkpoint with a fourth
-   level about the cylinder (D/Δx = 48; the zones changed on resume, docs/theory.md) to
-   t = 110 s, statistics over t = 90–110 s; then continued at Re = 200 (ν halved on resume)
-   to t = 124 s, statistics over t = 112–124 s. Each with the cost against a uniform run at
-   its finest spacing (run.log) and its wall clock per simulated second. Hours on 2 cores.
+   2.8 %), D/Δx = 6 in the far field and a box at D/Δx = 12 over the near wake, the velocity
+   inlet 5 D and 15 D upstream, from rest to t = 60 s: C_D, C_L' and St over the whole lift
+   cycles of t ≥ 25 s. Then, the inlet 15 D upstream, a run to t = 50 s continued from its
+   checkpoint with the zones changed on resume (docs/theory.md): a box at D/Δx = 24 about the
+   cylinder and the near wake to t = 75 s (statistics from t = 56 s), then a fourth level,
+   D/Δx = 48, to t = 97 s (statistics from t = 78 s). Each with the cost against a uniform run
+   at its finest spacing (run.log) and its wall clock per simulated second. Hours on 2 cores.
 
 Writes refinement.md."""
 import os
@@ -95,6 +95,7 @@ def dambreak(args, out):
     return rows
 
 
+ZONES_12 = 'refinement=[{name="wake", shape="box", min=[-2.0, -3.0], max=[9.0, 3.0]}]'
 ZONES_24 = ('refinement=[{name="wake", shape="box", min=[-2.0, -3.0], max=[9.0, 3.0]}, '
             '{name="near", level=2, shape="box", min=[-0.9, -1.5], max=[6.0, 1.5]}]')
 # D/Δx = 48 about the cylinder: the near box reaches further upstream (a level-3 zone must lie
@@ -104,10 +105,13 @@ ZONES_48 = ('refinement=[{name="wake", shape="box", min=[-2.7, -3.0], max=[9.0, 
             '{name="near", level=2, shape="box", min=[-1.5, -1.5], max=[6.0, 1.5]}, '
             '{name="body", level=3, shape="box", min=[-0.8, -0.8], max=[2.0, 0.8]}]')
 
-def cylinder_sets(end, zones=ZONES_24):
-    """cylinder_re100 in the 36 D channel, D/Δx = 6 / 12 / 24 (or `zones`)."""
-    return ["resolution.dx=0.16666666666666666", "domain.min=[-5.0, -18.0]", "domain.max=[12.0, 18.0]",
-            "fluid.0.min=[-5.0, -18.0]", "fluid.0.max=[12.0, 18.0]", f"time.end={end}", "time.output_interval=2.0",
+
+def cylinder_sets(end, zones=ZONES_24, inlet=15.0):
+    """cylinder_re100 in the 36 D channel with its inlet `inlet` D upstream, D/Δx = 6 / 12 / 24
+    (or `zones`)."""
+    lo = f"[{-inlet}, -18.0]"
+    return ["resolution.dx=0.16666666666666666", f"domain.min={lo}", "domain.max=[12.0, 18.0]",
+            f"fluid.0.min={lo}", "fluid.0.max=[12.0, 18.0]", f"time.end={end}", "time.output_interval=2.0",
             'output.snapshots="none"', "output.vtk=false", zones]
 
 
@@ -142,7 +146,7 @@ def time_steps(args, out):
     """The cylinder to t = 10 s both ways: cost and the difference of the force histories."""
     runs = {}
     for mode, tag in ((GLOBAL, "cylinder_t10_global"), (PER_LEVEL, "cylinder_t10_per_level")):
-        run = common.run_case(args, "cylinder_re100", os.path.join(out, tag), cylinder_sets(10) + [mode])
+        run = common.run_case(args, "cylinder_re100", os.path.join(out, tag), cylinder_sets(10, inlet=5.0) + [mode])
         runs[mode] = (run, common.dpio.read_csv(os.path.join(run, "bodies.csv")))
     g, p = runs[GLOBAL][1], runs[PER_LEVEL][1]
     t = np.linspace(1.0, 10.0, 901)
@@ -167,17 +171,21 @@ def uniform_factor(run, last=True):
 
 
 def cylinder(args, out):
-    """Re = 100 at D/Δx = 24 from rest to t = 80 s; continued at D/Δx = 48 (a level added on
-    resume) to t = 110 s; then at Re = 200 (ν halved on resume) to t = 124 s."""
-    base = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_24"), cylinder_sets(80))
-    fine = continue_case(args, "cylinder_re100", base, os.path.join(out, "cylinder_6_48"),
-                         cylinder_sets(110, ZONES_48))
-    re200 = continue_case(args, "cylinder_re100", fine, os.path.join(out, "cylinder_6_48_re200"),
-                          cylinder_sets(124, ZONES_48) + ["physics.nu=0.005"])
+    """Re = 100: the inlet 5 D and 15 D upstream at D/Δx = 6 / 12 from rest to t = 60 s; with the
+    inlet 15 D upstream, D/Δx = 6 / 12 to t = 50 s, continued at D/Δx = 24 (a level added on
+    resume) to t = 75 s, then at D/Δx = 48 to t = 97 s."""
+    inlet5 = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12_inlet5"),
+                             cylinder_sets(60, ZONES_12, inlet=5.0))
+    inlet15 = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12_inlet15"),
+                              cylinder_sets(60, ZONES_12))
+    base = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12"), cylinder_sets(50, ZONES_12))
+    mid = continue_case(args, "cylinder_re100", base, os.path.join(out, "cylinder_6_24"), cylinder_sets(75))
+    fine = continue_case(args, "cylinder_re100", mid, os.path.join(out, "cylinder_6_48"), cylinder_sets(97, ZONES_48))
     rows = []
-    for label, run, t_from, t_to in (("Re = 100, D/Δx = 6 / 12 / 24, t = 50–80 s", base, 50.0, 80.0),
-                                     ("Re = 100, D/Δx = 6 / 12 / 24 / 48, t = 90–110 s", fine, 90.0, 110.0),
-                                     ("Re = 200, D/Δx = 6 / 12 / 24 / 48, t = 112–124 s", re200, 112.0, 124.0)):
+    for label, run, t_from, t_to in (("D/Δx = 6 / 12, inlet 5 D upstream, t ≥ 25 s", inlet5, 25.0, 60.0),
+                                     ("D/Δx = 6 / 12, inlet 15 D upstream, t ≥ 25 s", inlet15, 25.0, 60.0),
+                                     ("D/Δx = 6 / 12 / 24, t ≥ 56 s", mid, 56.0, 75.0),
+                                     ("D/Δx = 6 / 12 / 24 / 48, t ≥ 78 s", fine, 78.0, 97.0)):
         d = common.dpio.read_csv(os.path.join(run, "bodies.csv"))
         keep = d["time"] <= t_to + 1e-9
         st = cylinder_study.shedding_statistics(d["time"][keep], d["cylinder_CD"][keep], d["cylinder_CL"][keep], t_from)

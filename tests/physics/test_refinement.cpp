@@ -1,7 +1,7 @@
 // Adaptive particle refinement (time/levels.hpp, refinement/apr.hpp) on flows whose answer
 // is known: a tank at rest with a refined box, a uniform stream through a refined zone, a
-// dam-break surge whose front and free surface cross a level boundary; the same bits on one
-// and two threads.
+// dam-break surge whose front and free surface cross a level boundary, a vortex carried through
+// a zone; the same bits on one and two threads.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -310,4 +310,154 @@ TEST(Refinement, ZoneCarriedByAnOscillatingCylinder) {
   EXPECT_GT(splits, 0u) << "the moving zone must reach new fluid";
   EXPECT_NEAR(Ca / Ca_theory, 1.0, 0.06);
   EXPECT_LT(residual, 0.05) << "the force is harmonic, in phase with the acceleration";
+}
+
+namespace {
+
+/// Taylor's shielded vortex (the Laplacian of a heat kernel: an exact Navier–Stokes solution
+/// with zero net circulation, so it sits in a periodic box), carried by a uniform stream U:
+/// u_θ = A r exp(−r²/2σ²), σ² = σ0² + 2νt, A = A0 (σ0/σ)⁴, the centre at x0 + U t.
+struct TaylorVortex {
+  double U, x0, y0, sigma0, A0, nu, Lx, Ly;
+  [[nodiscard]] double sigma2(double t) const { return sigma0 * sigma0 + 2 * nu * t; }
+  [[nodiscard]] double peak_speed(double t) const {
+    const double s2 = sigma2(t), A = A0 * std::pow(sigma0 * sigma0 / s2, 2);
+    return A * std::sqrt(s2) * std::exp(-0.5);
+  }
+  /// The offset from the centre at time t, wrapped into the periodic box.
+  [[nodiscard]] Vec<2> offset(const Vec<2>& x, double t) const {
+    double dx = x.x() - (x0 + U * t), dy = x.y() - y0;
+    dx -= Lx * std::round(dx / Lx);
+    dy -= Ly * std::round(dy / Ly);
+    return {dx, dy};
+  }
+  [[nodiscard]] Vec<2> velocity(const Vec<2>& x, double t) const {
+    const Vec<2> r = offset(x, t);
+    const double s2 = sigma2(t), A = A0 * std::pow(sigma0 * sigma0 / s2, 2);
+    const double f = A * std::exp(-0.5 * r.squaredNorm() / s2);
+    return {U - f * r.y(), f * r.x()};
+  }
+  /// From the radial balance dp/dr = ρ0 u_θ²/r, zero far off.
+  [[nodiscard]] double pressure(const Vec<2>& x, double t, double rho0) const {
+    const double s2 = sigma2(t), A = A0 * std::pow(sigma0 * sigma0 / s2, 2);
+    return -0.5 * rho0 * A * A * s2 * std::exp(-offset(x, t).squaredNorm() / s2);
+  }
+};
+
+/// What a vortex run is measured by, over the active particles of every level within 3σ of
+/// the exact centre: the rms of |u − u_exact| over the vortex's peak speed, and how far the
+/// centre of the disturbance's kinetic energy (Σ V |u − U|² x / Σ V |u − U|², the centre of an
+/// axisymmetric vortex) lies from the exact one.
+struct VortexMeasure {
+  double error = 0.0, centre_offset = 0.0;
+};
+
+VortexMeasure measure_vortex(const Simulation<2>& sim, const TaylorVortex& v) {
+  const double t = sim.state().time, reach2 = 9 * v.sigma2(t);
+  double sum = 0.0, n = 0.0, e = 0.0;
+  Vec<2> moment = Vec<2>::Zero();
+  for (int k = 0; k < sim.levels().count(); ++k) {
+    const auto& f = sim.levels().level(k).fluid;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const Vec<2> r = v.offset(f.pos[i], t);
+      if (f.is_passive(i) || r.squaredNorm() > reach2) continue;
+      sum += (f.vel[i] - v.velocity(f.pos[i], t)).squaredNorm();
+      n += 1.0;
+      const double w = f.vol[i] * (f.vel[i] - Vec<2>(v.U, 0.0)).squaredNorm();
+      e += w;
+      moment += w * r;
+    }
+  }
+  return {std::sqrt(sum / n) / v.peak_speed(t), (moment / e).norm()};
+}
+
+}  // namespace
+
+// tier: verification
+TEST(Refinement, VortexCrossesALevelBoundary) {
+  // Taylor's shielded vortex (σ0 = 0.1 m, peak speed 0.5 m/s, ν = 10⁻³: Re = 50 on σ) carried
+  // at U = 1 m/s through a box refined from σ/Δx = 4 to 8, in and out again: at t = 0.6 s it
+  // sits in the middle of the zone, at t = 1.2 s its 3σ past it. Against the exact solution:
+  // the interface must not deflect the vortex — its centre within a quarter of a coarse
+  // spacing of the exact one (the uniform coarse run keeps it within a twentieth) — and once it has left
+  // the zone its velocity error must not exceed the uniform coarse run's (the transfers spoil
+  // nothing the coarse level could hold). The density stays within 1 %, three times the
+  // vortex's own pressure well (ρ0 A²σ²/2 = 0.34 % of ρ0 c0²): a pressure shock at the splits
+  // or removals would show above it. Inside the zone the vortex is not yet more accurate than
+  // on the uniform coarse run (docs/validation.md): printed, not asserted. One global Δt only:
+  // with per-level Δt the run stops at t = 0.97 s, where the vortex leaves by the zone's corner
+  // (docs/validation.md).
+  const TaylorVortex v{.U = 1.0, .x0 = 0.5, .y0 = 0.5, .sigma0 = 0.1, .A0 = 0.5 / (0.1 * std::exp(-0.5)),
+                       .nu = 1e-3, .Lx = 2.0, .Ly = 1.0};
+  const double dx = 0.025;
+  auto text = [&](const std::string& more) {
+    return R"(
+[case]
+name = "vortex"
+[domain]
+min = [0.0, 0.0]
+max = [2.0, 1.0]
+periodic = [true, true]
+[resolution]
+dx = 0.025
+[physics]
+c0 = 10.0
+nu = 0.001
+viscous_term = "morris"
+[time]
+end = 1.2
+[shifting]
+mode = "deltaplus"
+density_update = "divergence"
+[[fluid]]
+shape = "box"
+min = [0.0, 0.0]
+max = [2.0, 1.0]
+arrangement = "relaxed"
+)" + more;
+  };
+  const std::string zone = "[[refinement]]\nshape = \"box\"\nmin = [0.8, 0.2]\nmax = [1.4, 0.8]\n";
+  struct Result {
+    std::vector<VortexMeasure> at;  // t = 0.6 and 1.2 s
+    double worst_rho = 0.0;
+  };
+  auto run = [&](const Case& c) {
+    Simulation<2> sim(c);
+    for (int k = 0; k < sim.levels().count(); ++k) {
+      auto& s = sim.levels().level(k);
+      for (std::size_t i = 0; i < s.fluid.size(); ++i) {
+        s.fluid.vel[i] = v.velocity(s.fluid.pos[i], 0.0);
+        s.fluid.rho[i] = s.params.density(v.pressure(s.fluid.pos[i], 0.0, s.params.rho0));
+        s.fluid.vol[i] = s.fluid.mass[i] / s.fluid.rho[i];
+      }
+    }
+    sim.levels().initialise();
+    Result r;
+    for (double t : {0.6, 1.2}) {
+      while (sim.state().time < t - 1e-12) {
+        const std::string problem = sim.advance(t);
+        if (!problem.empty()) {
+          ADD_FAILURE() << problem;
+          return r;
+        }
+        r.worst_rho = std::max(r.worst_rho, all_levels(sim).max_density_error);
+      }
+      r.at.push_back(measure_vortex(sim, v));
+    }
+    return r;
+  };
+  const Case refined = read_case_text(text(zone), "vortex.toml");
+  if (dp::testing::tiny()) return dp::testing::expect_sane_run(refined);
+  const Result coarse = run(read_case_text(text(""), "vortex.toml"));
+  const Result r = run(refined);
+  ASSERT_EQ(coarse.at.size(), 2u);
+  ASSERT_EQ(r.at.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k)
+    std::cout << "  t = " << (k == 0 ? "0.6 s (in the zone)" : "1.2 s (past it)") << ": |u − u_e| / u_peak "
+              << r.at[k].error << " (uniform coarse " << coarse.at[k].error << "), centre off by "
+              << r.at[k].centre_offset / dx << " Δx (" << coarse.at[k].centre_offset / dx << ")\n";
+  std::cout << "  worst |ρ − ρ0|/ρ0 " << r.worst_rho << " (uniform " << coarse.worst_rho << ")\n";
+  for (std::size_t k = 0; k < 2; ++k) EXPECT_LT(r.at[k].centre_offset, 0.25 * dx) << "t index " << k;
+  EXPECT_LT(r.at[1].error, coarse.at[1].error) << "leaving the zone spoils nothing";
+  EXPECT_LT(r.worst_rho, 0.01);
 }

@@ -278,7 +278,8 @@ const std::vector<Key<TimeSpec>>& keys<TimeSpec>() {
        .field = word_ref<&TimeSpec::refinement>(),
        .doc = "the Δt of a refined run's levels: `\"global\"`, the finest level's for every level; "
               "`\"per_level\"`, each level its own (a level takes two steps per step of the level around it; "
-              "experimental: 1.4× faster on the refined cylinder, its error grows with time on a refined Taylor–Green band)"},
+              "experimental: 1.4× faster on the refined cylinder, its error grows with time on a refined Taylor–Green band, "
+              "a vortex carried out of a zone stops it)"},
   };
   return k;
 }
