@@ -590,9 +590,10 @@ int run_case_d(const Case& c, const RunOptions& opts) {
       progress.finish();
       if (!out.has_frame_at(s.time)) out.write_frame(sim);
       save_checkpoint();
-      fmt::print(stderr,
-                 "error: {}\n  the last good state (t = {:.6g} s, step {}) is in {} ({}, particles_{:06d}.vtp)\n",
-                 problem, s.time, s.step, dir.string(), checkpoint_file_name, out.frames() - 1);
+      // The frame is a VTK file only with output.vtk on.
+      const std::string frame = c.output.vtk ? fmt::format(", particles_{:06d}.vtp", out.frames() - 1) : "";
+      fmt::print(stderr, "error: {}\n  the last good state (t = {:.6g} s, step {}) is in {} ({}{})\n", problem, s.time,
+                 s.step, dir.string(), checkpoint_file_name, frame);
       log.line("error: " + problem);
       code = exit_unstable;
       break;
