@@ -18,8 +18,9 @@ run against the uniform runs at its coarse and at its fine spacing.
    cycles of t ≥ 25 s. Then, the inlet 15 D upstream, a run to t = 50 s continued from its
    checkpoint with the zones changed on resume (docs/theory.md): a box at D/Δx = 24 about the
    cylinder and the near wake to t = 75 s (statistics from t = 56 s), then a fourth level,
-   D/Δx = 48, to t = 97 s (statistics from t = 78 s). Each with the cost against a uniform run
-   at its finest spacing (run.log) and its wall clock per simulated second. Hours on 2 cores.
+   D/Δx = 48, to t = 97 s (statistics from t = 78 s); then at Re = 200 (ν halved on resume) to
+   t = 111 s (statistics from t = 100 s). Each with the cost against a uniform run at its
+   finest spacing (run.log) and its wall clock per simulated second. Hours on 2 cores.
 
 Writes refinement.md."""
 import os
@@ -173,7 +174,7 @@ def uniform_factor(run, last=True):
 def cylinder(args, out):
     """Re = 100: the inlet 5 D and 15 D upstream at D/Δx = 6 / 12 from rest to t = 60 s; with the
     inlet 15 D upstream, D/Δx = 6 / 12 to t = 50 s, continued at D/Δx = 24 (a level added on
-    resume) to t = 75 s, then at D/Δx = 48 to t = 97 s."""
+    resume) to t = 75 s, then at D/Δx = 48 to t = 97 s, then at Re = 200 to t = 111 s."""
     inlet5 = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12_inlet5"),
                              cylinder_sets(60, ZONES_12, inlet=5.0))
     inlet15 = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12_inlet15"),
@@ -181,11 +182,14 @@ def cylinder(args, out):
     base = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12"), cylinder_sets(50, ZONES_12))
     mid = continue_case(args, "cylinder_re100", base, os.path.join(out, "cylinder_6_24"), cylinder_sets(75))
     fine = continue_case(args, "cylinder_re100", mid, os.path.join(out, "cylinder_6_48"), cylinder_sets(97, ZONES_48))
+    re200 = continue_case(args, "cylinder_re100", fine, os.path.join(out, "cylinder_6_48_re200"),
+                          cylinder_sets(111, ZONES_48) + ["physics.nu=0.005"])
     rows = []
     for label, run, t_from, t_to in (("D/Δx = 6 / 12, inlet 5 D upstream, t ≥ 25 s", inlet5, 25.0, 60.0),
                                      ("D/Δx = 6 / 12, inlet 15 D upstream, t ≥ 25 s", inlet15, 25.0, 60.0),
                                      ("D/Δx = 6 / 12 / 24, t ≥ 56 s", mid, 56.0, 75.0),
-                                     ("D/Δx = 6 / 12 / 24 / 48, t ≥ 78 s", fine, 78.0, 97.0)):
+                                     ("D/Δx = 6 / 12 / 24 / 48, t ≥ 78 s", fine, 78.0, 97.0),
+                                     ("Re = 200, D/Δx = 6 / 12 / 24 / 48, t ≥ 100 s", re200, 100.0, 111.0)):
         d = common.dpio.read_csv(os.path.join(run, "bodies.csv"))
         keep = d["time"] <= t_to + 1e-9
         st = cylinder_study.shedding_statistics(d["time"][keep], d["cylinder_CD"][keep], d["cylinder_CL"][keep], t_from)
