@@ -19,7 +19,7 @@ run against the uniform runs at its coarse and at its fine spacing.
    checkpoint with the zones changed on resume (docs/theory.md): a box at D/Δx = 24 about the
    cylinder and the near wake to t = 75 s (statistics from t = 56 s), then a fourth level,
    D/Δx = 48, to t = 97 s (statistics from t = 78 s); then at Re = 200 (ν halved on resume) to
-   t = 111 s (statistics from t = 100 s). Each with the cost against a uniform run at its
+   t = 111 s (statistics from t = 98 s). Each with the cost against a uniform run at its
    finest spacing (run.log) and its wall clock per simulated second. Hours on 2 cores.
 
 Writes refinement.md."""
@@ -189,7 +189,7 @@ def cylinder(args, out):
                                      ("D/Δx = 6 / 12, inlet 15 D upstream, t ≥ 25 s", inlet15, 25.0, 60.0),
                                      ("D/Δx = 6 / 12 / 24, t ≥ 56 s", mid, 56.0, 75.0),
                                      ("D/Δx = 6 / 12 / 24 / 48, t ≥ 78 s", fine, 78.0, 97.0),
-                                     ("Re = 200, D/Δx = 6 / 12 / 24 / 48, t ≥ 100 s", re200, 100.0, 111.0)):
+                                     ("Re = 200, D/Δx = 6 / 12 / 24 / 48, t ≥ 98 s", re200, 98.0, 111.0)):
         d = common.dpio.read_csv(os.path.join(run, "bodies.csv"))
         keep = d["time"] <= t_to + 1e-9
         st = cylinder_study.shedding_statistics(d["time"][keep], d["cylinder_CD"][keep], d["cylinder_CL"][keep], t_from)
