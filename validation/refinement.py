@@ -177,9 +177,10 @@ def cylinder(args, out):
     resume) to t = 75 s, then at D/Δx = 48 to t = 97 s, then at Re = 200 to t = 111 s."""
     inlet5 = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12_inlet5"),
                              cylinder_sets(60, ZONES_12, inlet=5.0))
-    inlet15 = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12_inlet15"),
-                              cylinder_sets(60, ZONES_12))
+    # The inlet-15 D run to t = 50 s is the refined chain's start; a copy of it goes on to 60 s.
     base = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12"), cylinder_sets(50, ZONES_12))
+    inlet15 = continue_case(args, "cylinder_re100", base, os.path.join(out, "cylinder_6_12_inlet15"),
+                            cylinder_sets(60, ZONES_12))
     mid = continue_case(args, "cylinder_re100", base, os.path.join(out, "cylinder_6_24"), cylinder_sets(75))
     fine = continue_case(args, "cylinder_re100", mid, os.path.join(out, "cylinder_6_48"), cylinder_sets(97, ZONES_48))
     re200 = continue_case(args, "cylinder_re100", fine, os.path.join(out, "cylinder_6_48_re200"),

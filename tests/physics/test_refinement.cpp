@@ -320,10 +320,8 @@ namespace {
 struct TaylorVortex {
   double U, x0, y0, sigma0, A0, nu, Lx, Ly;
   [[nodiscard]] double sigma2(double t) const { return sigma0 * sigma0 + 2 * nu * t; }
-  [[nodiscard]] double peak_speed(double t) const {
-    const double s2 = sigma2(t), A = A0 * std::pow(sigma0 * sigma0 / s2, 2);
-    return A * std::sqrt(s2) * std::exp(-0.5);
-  }
+  [[nodiscard]] double amplitude(double t) const { return A0 * std::pow(sigma0 * sigma0 / sigma2(t), 2); }
+  [[nodiscard]] double peak_speed(double t) const { return amplitude(t) * std::sqrt(sigma2(t)) * std::exp(-0.5); }
   /// The offset from the centre at time t, wrapped into the periodic box.
   [[nodiscard]] Vec<2> offset(const Vec<2>& x, double t) const {
     double dx = x.x() - (x0 + U * t), dy = x.y() - y0;
@@ -333,13 +331,12 @@ struct TaylorVortex {
   }
   [[nodiscard]] Vec<2> velocity(const Vec<2>& x, double t) const {
     const Vec<2> r = offset(x, t);
-    const double s2 = sigma2(t), A = A0 * std::pow(sigma0 * sigma0 / s2, 2);
-    const double f = A * std::exp(-0.5 * r.squaredNorm() / s2);
+    const double f = amplitude(t) * std::exp(-0.5 * r.squaredNorm() / sigma2(t));
     return {U - f * r.y(), f * r.x()};
   }
   /// From the radial balance dp/dr = ρ0 u_θ²/r, zero far off.
   [[nodiscard]] double pressure(const Vec<2>& x, double t, double rho0) const {
-    const double s2 = sigma2(t), A = A0 * std::pow(sigma0 * sigma0 / s2, 2);
+    const double s2 = sigma2(t), A = amplitude(t);
     return -0.5 * rho0 * A * A * s2 * std::exp(-offset(x, t).squaredNorm() / s2);
   }
 };
