@@ -3,8 +3,8 @@
 run against the uniform runs at its coarse and at its fine spacing.
 
 1. Taylor–Green vortex (Re = 100, the shipped case) at L/Δx = 25 with a band 0.3 < y < 0.7
-   refined to L/Δx = 50, with one global Δt and with per-level Δt: E/E0 against
-   exp(−16π²νt/L²), beside the uniform runs at L/Δx = 25 and 50.
+   refined to L/Δx = 50, with one global Δt and with per-level Δt: E/E0 and the energy per
+   unit active mass against exp(−16π²νt/L²), beside the uniform runs at L/Δx = 25 and 50.
 2. Dam break (the Colagrossi–Landrini tank) at H/Δx = 20 with the far wall's corner refined to
    H/Δx = 40 (the surge's free surface crosses the level boundary), both ways of stepping: the
    wall pressure at P1 and P4 averaged over t = 0.6–1.2 s, the surge's arrival at P1, beside the
@@ -60,10 +60,15 @@ def taylor_green(args, out):
                               sets + ["time.end=1.5", "time.output_interval=0.5", 'output.snapshots="none"'])
         d = common.dpio.read_csv(os.path.join(run, "diagnostics.csv"))
         t, e = d["time"], d["kinetic_energy"] / d["kinetic_energy"][0]
+        # Per unit active mass: the active particles' mass is not conserved where the
+        # interface cuts coarse cells (docs/theory.md), and E over them follows it.
+        m = d["total_mass"] / d["total_mass"][0]
         cells = [label]
-        for tt in (0.5, 1.0, 1.5):
-            i = int(np.argmin(abs(t - tt)))
-            cells.append(f"{100 * (e[i] / np.exp(-16 * np.pi ** 2 * nu * t[i]) - 1):+.1f} %")
+        for per_mass in (False, True):
+            for tt in (0.5, 1.0, 1.5):
+                i = int(np.argmin(abs(t - tt)))
+                ei = e[i] / m[i] if per_mass else e[i]
+                cells.append(f"{100 * (ei / np.exp(-16 * np.pi ** 2 * nu * t[i]) - 1):+.1f} %")
         errors = {round(ft, 6): velocity_error(fd, fluid, ft, nu) for ft, fd, fluid in common.frames(run)}
         cells += [f"{100 * errors[round(tt, 6)]:.1f} %" for tt in (0.5, 1.0, 1.5)]
         cells.append(f"{d['momentum_y'].max() / d['total_mass'][0]:.2g}")
@@ -207,9 +212,11 @@ def main():
     tg = taylor_green(args, out)
     db = dambreak(args, out)
     with open(md, "w") as f:
-        f.write("Taylor–Green vortex: E/E0 against exp(−16π²νt/L²); the rms velocity error of the active particles "
-                "over U(t); the largest mean vertical velocity Σ m v / Σ m (the exact flow has none):\n\n")
-    common.write_table(md + ".tg", ["run", "E, t = 0.5 s", "E, t = 1 s", "E, t = 1.5 s", "|u − u_e|, t = 0.5 s",
+        f.write("Taylor–Green vortex: E/E0 and the energy per unit active mass (E/M)/(E0/M0) against "
+                "exp(−16π²νt/L²); the rms velocity error of the active particles over U(t); the largest mean "
+                "vertical velocity Σ m v / Σ m (the exact flow has none):\n\n")
+    common.write_table(md + ".tg", ["run", "E, t = 0.5 s", "E, t = 1 s", "E, t = 1.5 s", "E/M, t = 0.5 s", "t = 1 s",
+                                    "t = 1.5 s", "|u − u_e|, t = 0.5 s",
                                     "t = 1 s", "t = 1.5 s", "max mean v [m/s]"], tg)
     common.write_table(md + ".db", ["run", "mean p(P1) [Pa]", "mean p(P4) [Pa]", "arrival at P1 [s]"], db)
     if not args.quick:

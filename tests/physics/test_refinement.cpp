@@ -162,6 +162,86 @@ max = [0.65, 0.65]
   }
 }
 
+// tier: verification
+TEST(Refinement, SplitsOfAnUnevenStreamMakeNoPressurePulse) {
+  // The stream above with the particles off their lattice (a relaxed arrangement), δ+ shifting
+  // with the density through the shift and a background pressure, as the fish cases run: the
+  // mothers' quarters are uneven and the shifting evens them out, and any mass a split adds or
+  // loses where daughters overlap shows up, once active, as a density pulse. Bound: a quarter
+  // of the stream's dynamic density scale, |ρ − ρ0|/ρ0 < (U/c0)²/4 = 2.5 × 10⁻³ — a split that
+  // doubled the fluid of a few cells made 7.8 × 10⁻³ (the set-up once laid daughters where
+  // mothers not yet marked split later split again). The uniform run's level is printed beside.
+  const std::string text = R"(
+[case]
+name = "stream"
+[domain]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+periodic = [true, true]
+[resolution]
+dx = 0.02
+[physics]
+c0 = 10.0
+alpha = 0.02
+background_pressure = 1000.0
+[shifting]
+mode = "deltaplus"
+density_update = "divergence"
+[time]
+end = 1.0
+[[fluid]]
+shape = "box"
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+velocity = [1.0, 0.0]
+arrangement = "relaxed"
+)";
+  const std::string zone = "[[refinement]]\nshape = \"box\"\nmin = [0.35, 0.35]\nmax = [0.65, 0.65]\n";
+  const Case refined = read_case_text(text + zone, "stream.toml");
+  if (dp::testing::tiny()) return dp::testing::expect_sane_run(refined);
+  struct Noise {
+    double worst_rho = 0.0, rms_rho = 0.0, worst_u = 0.0;
+    std::size_t splits = 0;
+  };
+  auto run = [](const Case& c) {
+    Simulation<2> sim(c);
+    Noise r;
+    double sum = 0.0, frames = 0.0;
+    while (sim.state().time < c.time.end - 1e-12) {
+      const std::string problem = sim.advance(c.time.end);
+      if (!problem.empty()) {
+        ADD_FAILURE() << problem;
+        return r;
+      }
+      r.splits += sim.levels().stats().splits;
+      double s = 0.0, n = 0.0;
+      for (int k = 0; k < sim.levels().count(); ++k) {
+        const auto& level = sim.levels().level(k);
+        const auto& f = level.fluid;
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          if (f.is_passive(i)) continue;
+          const double e = f.rho[i] / level.params.rho0 - 1.0;
+          r.worst_rho = std::max(r.worst_rho, std::abs(e));
+          r.worst_u = std::max(r.worst_u, (f.vel[i] - Vec<2>(1.0, 0.0)).norm());
+          s += e * e;
+          n += 1.0;
+        }
+      }
+      sum += s / n;
+      frames += 1.0;
+    }
+    r.rms_rho = std::sqrt(sum / frames);
+    return r;
+  };
+  const Noise uniform = run(read_case_text(text, "stream.toml"));
+  const Noise r = run(refined);
+  std::cout << "  " << r.splits << " mothers split; |ρ − ρ0|/ρ0 worst " << r.worst_rho << ", rms " << r.rms_rho
+            << ", worst |u − U| " << r.worst_u << " m/s (uniform: " << uniform.worst_rho << ", " << uniform.rms_rho
+            << ", " << uniform.worst_u << ")\n";
+  EXPECT_GT(r.splits, 100u);
+  EXPECT_LT(r.worst_rho, 0.25 * 0.01);
+}
+
 // tier: validation
 TEST(Refinement, SurgeFrontCrossesALevelBoundary) {
   // Martin & Moyce's column (a = 1 m, n² = 2) at a/Δx = 20 with the floor downstream of

@@ -138,6 +138,50 @@ TEST(Refinement, SplitConservesMassMomentumAndCentreExactly) {
 }
 
 // tier: verification
+TEST(Refinement, SetUpDaughtersBelongToTheMothersMarkedSplit) {
+  // The set-up's fine level (a lattice over the zone and a cell beyond its split band) against
+  // the coarse particles' split marks (set by their positions): a fine particle is kept exactly
+  // when the coarse particle nearest it is marked. On the coarse lattice that is the old rule,
+  // the coarse site whose cell holds the fine site; off it (a relaxed arrangement, here each
+  // coarse particle moved by up to 0.3 Δx) the kept set changes with the marks.
+  const auto r = box_refinement(V(0.25, 0.25), V(0.35, 0.35));
+  const ZoneDistance<2> phi(r, 1, {}, 0.0, 10.0);
+  const double split = r.bands[0].split, dxc = 0.02;
+  Box<2> domain;
+  domain.lo = V(0.0, 0.0);
+  domain.hi = V(0.6, 0.6);
+  for (const double jitter : {0.0, 0.3}) {
+    SCOPED_TRACE(jitter);
+    auto coarse = lattice(0.0, 0.6, dxc, 1000.0, [](const V&) { return 1000.0; }, [](const V&) { return V::Zero(); });
+    for (std::size_t i = 0; i < coarse.size(); ++i) {
+      const double a = static_cast<double>(i);
+      coarse.pos[i] += jitter * dxc * V(std::sin(1.7 * a), std::cos(2.3 * a));
+      coarse.split[i] = phi(coarse.pos[i]) < split ? 1 : 0;
+    }
+    auto fine = lattice(0.0, 0.6, 0.01, 1000.0, [](const V&) { return 1000.0; }, [](const V&) { return V::Zero(); });
+    const auto before = fine;
+    const std::size_t dropped = keep_daughters_of_split_mothers(fine, coarse, domain);
+    EXPECT_EQ(fine.size() + dropped, before.size());
+    std::size_t expected = 0, cell_rule = 0;
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      const V& x = before.pos[i];
+      std::size_t nearest = 0;
+      for (std::size_t j = 1; j < coarse.size(); ++j)
+        if ((coarse.pos[j] - x).squaredNorm() < (coarse.pos[nearest] - x).squaredNorm()) nearest = j;
+      if (coarse.split[nearest] == 0) continue;
+      ASSERT_LT(expected, fine.size());
+      EXPECT_EQ(fine.id[expected], before.id[i]) << "kept in order, each whose nearest mother is marked";
+      ++expected;
+      const V mother((std::floor(x[0] / dxc) + 0.5) * dxc, (std::floor(x[1] / dxc) + 0.5) * dxc);
+      cell_rule += phi(mother) < split ? 1 : 0;
+    }
+    EXPECT_EQ(expected, fine.size());
+    if (jitter == 0.0) EXPECT_EQ(cell_rule, fine.size()) << "on the lattice: the cell of the coarse site";
+    else EXPECT_GT(dropped, 0u);
+  }
+}
+
+// tier: verification
 TEST(Refinement, RemovalAndActivityFollowTheBands) {
   auto fine = lattice(0.0, 0.6, 0.01, 1000.0, [](const V&) { return 1000.0; }, [](const V&) { return V::Zero(); });
   const auto r = box_refinement(V(0.2, 0.2), V(0.4, 0.4));

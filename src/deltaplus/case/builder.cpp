@@ -893,14 +893,16 @@ LevelSet<D> build_levels(const Case& c) {
     const ZoneDistance<D> phi(ref, k, out.states[0].bodies, 0.0, bands.unsplit + dx_of(k - 1));
     LevelClip<D> clip;
     // The level's particles are the daughters of the level-(k−1) sites that split: a site of
-    // this lattice belongs to the coarser site whose cell holds it.
+    // this lattice belongs to the coarser site whose cell holds it
     const Vec<D> origin = to_vec<D>(c.resolution.origin);
     const double dx_coarse = dx_of(k - 1);
+    // (a coarse cell beyond the split band: keep_daughters_of_split_mothers below then keeps
+    // the daughters of the particles marked split, wherever the coarser particles lie).
     clip.keep_fluid = [&phi, &bands, origin, dx_coarse](const Vec<D>& x) {
       Vec<D> mother;
       for (int a = 0; a < D; ++a)
         mother[a] = origin[a] + (std::floor((x[a] - origin[a]) / dx_coarse) + 0.5) * dx_coarse;
-      return phi(mother) < bands.split;
+      return phi(mother) < bands.split + dx_coarse;
     };
     // Walls' ghosts near the zones only (everywhere if a zone moves with a body).
     clip.lo = Vec<D>::Constant(-std::numeric_limits<double>::infinity());
@@ -952,6 +954,9 @@ LevelSet<D> build_levels(const Case& c) {
   };
   for (int k = 0; k <= L; ++k) {
     auto& f = out.states[static_cast<std::size_t>(k)].fluid;
+    if (k >= 1)  // level k − 1's marks are set (the previous pass)
+      keep_daughters_of_split_mothers<D>(f, out.states[static_cast<std::size_t>(k - 1)].fluid,
+                                         out.states[static_cast<std::size_t>(k)].domain);
     f.split.assign(f.size(), 0);
     if (k < L) {
       const auto& next = phi[static_cast<std::size_t>(k)];

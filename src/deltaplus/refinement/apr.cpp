@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 
 namespace dp {
 
@@ -77,6 +78,55 @@ std::size_t split_mothers(FluidParticles<D>& coarse, FluidParticles<D>& fine, co
     }
   }
   return mothers.size();
+}
+
+template <int D>
+std::size_t keep_daughters_of_split_mothers(FluidParticles<D>& fine, const FluidParticles<D>& coarse,
+                                            const Box<D>& domain) {
+  const std::size_t n = fine.size(), nc = coarse.size();
+  if (n == 0) return 0;
+  const double reach = 2.0 * coarse.spacing;
+  // The grid: the domain on periodic axes, the particles' extent elsewhere.
+  Box<D> gb = domain;
+  for (int a = 0; a < D; ++a) {
+    if (domain.periodic[a]) continue;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const VecField<D>* set : {static_cast<const VecField<D>*>(&fine.pos), &coarse.pos})
+      for (const auto& x : *set) {
+        lo = std::min(lo, x[a]);
+        hi = std::max(hi, x[a]);
+      }
+    gb.lo[a] = lo - reach;
+    gb.hi[a] = hi + reach;
+  }
+  CellGrid<D> grid;
+  grid.setup(gb, reach, 0.0);
+  const auto perm = grid.sort(coarse.pos);
+  VecField<D> sorted(nc);
+  for (std::size_t k = 0; k < nc; ++k) sorted[k] = coarse.pos[perm[k]];
+  std::vector<std::uint8_t> keep_it(n, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    std::uint32_t nearest = 0;
+    bool found = false;
+    grid.for_each_within(sorted, fine.pos[i], reach * reach, [&](std::uint32_t j, const Vec<D>&, double r2) {
+      const std::uint32_t m = perm[j];
+      if (r2 < best || (r2 == best && m < nearest)) {  // ties to the lower index: the same on any thread count
+        best = r2;
+        nearest = m;
+        found = true;
+      }
+    });
+    keep_it[i] = !found || coarse.split[nearest] != 0 ? 1 : 0;
+  }
+  std::vector<std::uint32_t> keep;
+  keep.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (keep_it[i] != 0) keep.push_back(static_cast<std::uint32_t>(i));
+  if (keep.size() == n) return 0;
+  gather(fine, n, keep);
+  return n - keep.size();
 }
 
 template <int D>
@@ -273,6 +323,8 @@ std::size_t keep_passive_off_walls(FluidParticles<D>& f, const GhostParticles<D>
                                           const ZoneDistance<D>*, double);                                          \
   template std::size_t split_mothers<D>(FluidParticles<D>&, FluidParticles<D>&, const ZoneDistance<D>&,            \
                                         const RefinementBands&, const Box<D>&, std::int64_t&);                     \
+  template std::size_t keep_daughters_of_split_mothers<D>(FluidParticles<D>&, const FluidParticles<D>&,          \
+                                                         const Box<D>&);                                          \
   template std::size_t remove_beyond_band<D>(FluidParticles<D>&, const ZoneDistance<D>&, const RefinementBands&); \
   template std::size_t keep_passive_off_walls<D>(FluidParticles<D>&, const GhostParticles<D>&,                    \
                                                  const CellGrid<D>&, std::size_t, bool);                            \

@@ -39,6 +39,20 @@ template <int D>
 std::size_t split_mothers(FluidParticles<D>& coarse, FluidParticles<D>& fine, const ZoneDistance<D>& phi,
                           const RefinementBands& bands, const Box<D>& domain, std::int64_t& next_id);
 
+/// The set-up's level k made to agree with the split marks of level k − 1: a level-k particle
+/// belongs to the level-(k−1) particle nearest it (a split lays its daughters at its quarters,
+/// within Δx_{k−1}/2 of it, so a mother's share is the nearest-mother cell) and is dropped if
+/// that particle is not marked split (kept if none lies within 2Δx_{k−1}). The level is built on its own lattice (its walls and bodies at its spacing) a
+/// coarse cell beyond the split band; where the coarser particles are off their lattice (a
+/// relaxed arrangement) a mother outside the band whose lattice cell lay inside it would
+/// otherwise split later on top of the daughters already there, doubling the fluid (a
+/// stream carried them into the zone as a density pulse of 0.6 %), and one inside whose cell
+/// lay outside would leave a hole. On the lattice the nearest mother is the one whose cell
+/// holds the particle: nothing changes. Returns how many were dropped.
+template <int D>
+std::size_t keep_daughters_of_split_mothers(FluidParticles<D>& fine, const FluidParticles<D>& coarse,
+                                            const Box<D>& domain);
+
 /// Removes the particles of level k with φ_k ≥ remove (left the band). Returns how many.
 template <int D>
 std::size_t remove_beyond_band(FluidParticles<D>& fine, const ZoneDistance<D>& phi, const RefinementBands& bands);
