@@ -19,7 +19,7 @@ run against the uniform runs at its coarse and at its fine spacing.
    checkpoint with the zones changed on resume (docs/theory.md): a box at D/Δx = 24 about the
    cylinder and the near wake to t = 75 s (statistics from t = 56 s), then a fourth level,
    D/Δx = 48, to t = 97 s (statistics from t = 78 s); then at Re = 200 (ν halved on resume) to
-   t = 111 s (statistics from t = 98 s). Each with the cost against a uniform run at its
+   t = 111 s and on to 135 s (statistics from t = 115 s). Each with the cost against a uniform run at its
    finest spacing (run.log) and its wall clock per simulated second. Hours on 2 cores.
 
 Writes refinement.md."""
@@ -179,7 +179,8 @@ def uniform_factor(run, last=True):
 def cylinder(args, out):
     """Re = 100: the inlet 5 D and 15 D upstream at D/Δx = 6 / 12 from rest to t = 60 s; with the
     inlet 15 D upstream, D/Δx = 6 / 12 to t = 50 s, continued at D/Δx = 24 (a level added on
-    resume) to t = 75 s, then at D/Δx = 48 to t = 97 s, then at Re = 200 to t = 111 s."""
+    resume) to t = 75 s, then at D/Δx = 48 to t = 97 s, then at Re = 200 to t = 111 s and on to
+    t = 135 s."""
     inlet5 = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12_inlet5"),
                              cylinder_sets(60, ZONES_12, inlet=5.0))
     # The inlet-15 D run to t = 50 s is the refined chain's start; a copy of it goes on to 60 s.
@@ -190,12 +191,14 @@ def cylinder(args, out):
     fine = continue_case(args, "cylinder_re100", mid, os.path.join(out, "cylinder_6_48"), cylinder_sets(97, ZONES_48))
     re200 = continue_case(args, "cylinder_re100", fine, os.path.join(out, "cylinder_6_48_re200"),
                           cylinder_sets(111, ZONES_48) + ["physics.nu=0.005"])
+    re200 = continue_case(args, "cylinder_re100", re200, os.path.join(out, "cylinder_6_48_re200_135"),
+                          cylinder_sets(135, ZONES_48) + ["physics.nu=0.005"])
     rows = []
     for label, run, t_from, t_to in (("D/Δx = 6 / 12, inlet 5 D upstream, t ≥ 25 s", inlet5, 25.0, 60.0),
                                      ("D/Δx = 6 / 12, inlet 15 D upstream, t ≥ 25 s", inlet15, 25.0, 60.0),
                                      ("D/Δx = 6 / 12 / 24, t ≥ 56 s", mid, 56.0, 75.0),
                                      ("D/Δx = 6 / 12 / 24 / 48, t ≥ 78 s", fine, 78.0, 97.0),
-                                     ("Re = 200, D/Δx = 6 / 12 / 24 / 48, t ≥ 98 s", re200, 98.0, 111.0)):
+                                     ("Re = 200, D/Δx = 6 / 12 / 24 / 48, t ≥ 115 s", re200, 115.0, 135.0)):
         d = common.dpio.read_csv(os.path.join(run, "bodies.csv"))
         keep = d["time"] <= t_to + 1e-9
         st = cylinder_study.shedding_statistics(d["time"][keep], d["cylinder_CD"][keep], d["cylinder_CL"][keep], t_from)

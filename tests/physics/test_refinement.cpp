@@ -24,9 +24,10 @@ namespace {
 
 constexpr double g = 9.81;
 
-/// Over the active particles of every level: the rms of (p − ρ0 g (H − y)) / (ρ0 g H) and the
-/// largest speed.
-std::pair<double, double> hydrostatic_error(Simulation<2>& sim, double H) {
+/// Over the active particles of every level: the rms of (p − ρ0 g (H − z)) / (ρ0 g H), z the
+/// last axis, and the largest speed.
+template <int D>
+std::pair<double, double> hydrostatic_error(Simulation<D>& sim, double H) {
   double sum = 0.0, n = 0.0, u_max = 0.0;
   for (int k = 0; k < sim.levels().count(); ++k) {
     const auto& s = sim.levels().level(k);
@@ -34,7 +35,7 @@ std::pair<double, double> hydrostatic_error(Simulation<2>& sim, double H) {
     const double rho0 = s.params.rho0;
     for (std::size_t i = 0; i < f.size(); ++i) {
       if (f.is_passive(i)) continue;
-      const double e = (f.p[i] - rho0 * g * (H - f.pos[i].y())) / (rho0 * g * H);
+      const double e = (f.p[i] - rho0 * g * (H - f.pos[i][D - 1])) / (rho0 * g * H);
       sum += e * e;
       n += 1.0;
       u_max = std::max(u_max, f.vel[i].norm());
@@ -44,7 +45,8 @@ std::pair<double, double> hydrostatic_error(Simulation<2>& sim, double H) {
 }
 
 /// Σ over the levels of compute_diagnostics (active particles).
-Diagnostics<2> all_levels(const Simulation<2>& sim) {
+template <int D>
+Diagnostics<D> all_levels(const Simulation<D>& sim) {
   auto d = compute_diagnostics(sim.state());
   for (int k = 1; k < sim.levels().count(); ++k) d.add(compute_diagnostics(sim.levels().level(k)));
   return d;
@@ -92,6 +94,41 @@ TEST(Refinement, HydrostaticTankWithARefinedBoxIsNoWorseThanUniform) {
     EXPECT_EQ(sim.levels().level(1).fluid.size(), n_fine) << "no split and no removal in the whole run";
     EXPECT_NEAR(all_levels(sim).total_mass, m0, 1e-9 * m0);
   }
+}
+
+// tier: verification
+TEST(Refinement, HydrostaticTankInThreeDimensionsWithARefinedBox) {
+  // The 3D tank of Cases.HydrostaticTank3D (H/Δx = 10, 5 × 5 × 10 particles) with the corner
+  // x < 0.14, z < 0.19 refined (its floor's and walls' ghosts at both spacings; the edges off
+  // the coarse lattice's rows, where a particle would flip between active and passive), one
+  // global Δt, t sqrt(g/H) ≈ 10: the 2D tank's bound — the refined run's pressure error and
+  // spurious speed no worse than the uniform coarse run's (the fine level's discretisation
+  // error is the smaller one; the interface may add no noise of its own). With the passive
+  // fits' amplification unbounded the fluid did not come to rest (0.046 m/s at the zone's top
+  // face against 0.0065 m/s uniform; refinement/apr.cpp). Unlike the 2D tank a few particles
+  // cross the interface while the fluid settles: the active mass is printed, not asserted.
+  const std::vector<std::string> base = {"resolution.dx=0.05", "domain.max=[0.25, 0.25, 0.75]",
+                                         "fluid.0.max=[0.25, 0.25, 0.5]", "walls.0.max=[0.25, 0.25, 0.75]",
+                                         "probes.0.position=[0.125, 0.125, 0.25]"};
+  auto refined_sets = base;
+  refined_sets.push_back(R"(refinement=[{shape="box", min=[-0.1, -0.1, -0.1], max=[0.14, 0.35, 0.19]}])");
+  const Case refined = shipped_case("hydrostatic_3d", refined_sets);
+  if (dp::testing::tiny()) return dp::testing::expect_sane_run(refined, 1.0);
+  Simulation<3> uniform(shipped_case("hydrostatic_3d", base));
+  uniform.run_until(uniform.config().time.end);
+  const auto [e_uniform, u_uniform] = hydrostatic_error(uniform, 0.5);
+  Simulation<3> sim(refined);
+  ASSERT_EQ(sim.levels().count(), 2);
+  EXPECT_GT(sim.levels().level(1).ghosts.size(), 0u) << "the fine level has the walls' ghosts at its spacing";
+  const double m0 = all_levels(sim).total_mass;
+  sim.run_until(refined.time.end);
+  const auto [e_refined, u_refined] = hydrostatic_error(sim, 0.5);
+  std::cout << "  pressure rms error: uniform " << 100 * e_uniform << " %, refined " << 100 * e_refined
+            << " % of ρ0 g H; largest speed " << u_uniform << " / " << u_refined << " m/s; active mass "
+            << 100 * (all_levels(sim).total_mass / m0 - 1) << " %\n";
+  EXPECT_LE(e_refined, 1.05 * e_uniform);
+  EXPECT_LE(u_refined, 1.05 * u_uniform);
+  EXPECT_LT(u_refined, 0.01 * std::sqrt(g * 0.5)) << "the fluid must come to rest";
 }
 
 // tier: verification

@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <utility>
+#include <vector>
 #include <limits>
 
 namespace dp {
@@ -162,6 +164,17 @@ Eigen::Vector<double, quadratic_size<D>> quadratic_basis(const Vec<D>& r) {
 }  // namespace
 
 namespace {
+/// The largest amplification Σ_j |a_j| a passive particle's fit may have (fit_at): the
+/// quadratic fit falls back to the linear one above it, the linear one to Shepard's. In 3D 2:
+/// the refined corner of the 3D tank (test Refinement.HydrostaticTankInThreeDimensionsWithARefinedBox)
+/// did not come to rest with quadratic fits of amplification 2 to 3 (a third of its fits, at
+/// walls and at the other level's edge; 0.046 m/s against the uniform run's 0.0065 m/s), and
+/// does with those fits linear (0.0046 m/s); with a bound of 3 it did not. In 2D no bound
+/// yet: the quadratic fits of the refined cylinder lie at 1.2–1.5 but 5 % at 2–2.5 and 0.5 %
+/// above 3, and its validated figures (docs/validation.md) were measured without one.
+template <int D>
+constexpr double max_fit_amplification = D == 3 ? 2.0 : std::numeric_limits<double>::infinity();
+
 /// One passive particle's fit (interpolate_passive): ρ, u, Dρ/Dt, Du/Dt, λ and the normal sum.
 template <int D>
 struct PassiveFit {
@@ -181,10 +194,15 @@ PassiveFit<D> fit_at(const Vec<D>& x, const FluidParticles<D>& source, PassiveSe
   Moments A = Moments::Zero();
   Values B = Values::Zero();
   PassiveFit<D> fit;
+  // Each source's weight and basis, for the fit's amplification below (where it is bounded).
+  constexpr bool bounded = max_fit_amplification<D> < std::numeric_limits<double>::infinity();
+  thread_local std::vector<std::pair<double, Eigen::Vector<double, M>>> terms;
+  terms.clear();
   grid.for_each_neighbor(source.pos, x, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
     if (!source.passive.empty() && !in_set(sources, source.passive[j])) return;
     const double w = kernel.W(std::sqrt(r2)) * source.vol[j];
     const auto c = quadratic_basis<D>(Vec<D>(rij * inv_h));
+    if constexpr (bounded) terms.emplace_back(w, c);
     Eigen::Vector<double, C> phi = Eigen::Vector<double, C>::Zero();
     phi[0] = source.rho[j];
     phi.template segment<D>(1) = source.vel[j];
@@ -213,10 +231,20 @@ PassiveFit<D> fit_at(const Vec<D>& x, const FluidParticles<D>& source, PassiveSe
   fit.kind = PassiveFit<D>::shepard;
   auto solve_row0 = [&](const auto& An, const auto& Bn, double lambda_min, auto& value) {
     using Mat = std::decay_t<decltype(An)>;
+    constexpr int K = Mat::RowsAtCompileTime;
     const Eigen::LDLT<Mat> ldlt(An);
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > lambda_min)) return false;
     const Mat inv = ldlt.solve(Mat::Identity());
     if (!(inv.norm() < 1.0 / lambda_min)) return false;
+    if constexpr (bounded) {
+      // The fit is φ(x) = Σ_j a_j φ_j, a_j = (w_j/Σw) gᵀc_j with g the first row of (A/Σw)⁻¹:
+      // its amplification Σ_j |a_j| (a Lebesgue constant; 1 for Shepard's average) bounds
+      // how much of the sources' noise reaches the passive particle.
+      const Eigen::Vector<double, K> g = inv.row(0).transpose();
+      double amplification = 0.0;
+      for (const auto& [w, c] : terms) amplification += w * std::abs(g.dot(c.template head<K>()));
+      if (!(amplification <= max_fit_amplification<D> * sw)) return false;
+    }
     value.template head<C>() = (inv.row(0) * Bn).transpose();
     return true;
   };
