@@ -57,6 +57,34 @@ const char* const refined_box = R"(refinement=[{shape="box", min=[0.3, -0.1], ma
 /// The two ways of stepping the levels (time.refinement): both are tested.
 const char* const time_modes[] = {R"(time.refinement="global")", R"(time.refinement="per_level")"};
 
+/// A periodic 1 m box streaming at U = 1 m/s, Δx = 0.02, c0 = 10 U, to t = 1 s: the stream
+/// tests' case, with more keys for [physics] and the fluid block, and more tables after.
+std::string stream_case(const std::string& physics, const std::string& fluid, const std::string& more) {
+  return R"(
+[case]
+name = "stream"
+[domain]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+periodic = [true, true]
+[resolution]
+dx = 0.02
+[physics]
+c0 = 10.0
+alpha = 0.02
+)" + physics + R"([time]
+end = 1.0
+[[fluid]]
+shape = "box"
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+velocity = [1.0, 0.0]
+)" + fluid + more;
+}
+
+/// The stream tests' refined box, at the box's middle.
+const char* const stream_zone = "[[refinement]]\nshape = \"box\"\nmin = [0.35, 0.35]\nmax = [0.65, 0.65]\n";
+
 }  // namespace
 
 // tier: verification
@@ -140,30 +168,7 @@ TEST(Refinement, UniformStreamThroughARefinedZone) {
   // The fluid represented by active particles (coarse outside, fine inside) equals the box's to
   // within the particles the interface cuts: half a coarse particle's mass per Δx of its
   // perimeter (the particles are active by their centres).
-  const std::string text = R"(
-[case]
-name = "stream"
-[domain]
-min = [0.0, 0.0]
-max = [1.0, 1.0]
-periodic = [true, true]
-[resolution]
-dx = 0.02
-[physics]
-c0 = 10.0
-alpha = 0.02
-[time]
-end = 1.0
-[[fluid]]
-shape = "box"
-min = [0.0, 0.0]
-max = [1.0, 1.0]
-velocity = [1.0, 0.0]
-[[refinement]]
-shape = "box"
-min = [0.35, 0.35]
-max = [0.65, 0.65]
-)";
+  const std::string text = stream_case("", "", stream_zone);
   for (const char* dt_mode : {"global", "per_level"}) {
     SCOPED_TRACE(dt_mode);
     std::string with_mode = text;
@@ -208,33 +213,9 @@ TEST(Refinement, SplitsOfAnUnevenStreamMakeNoPressurePulse) {
   // of the stream's dynamic density scale, |ρ − ρ0|/ρ0 < (U/c0)²/4 = 2.5 × 10⁻³ — a split that
   // doubled the fluid of a few cells made 7.8 × 10⁻³ (the set-up once laid daughters where
   // mothers not yet marked split later split again). The uniform run's level is printed beside.
-  const std::string text = R"(
-[case]
-name = "stream"
-[domain]
-min = [0.0, 0.0]
-max = [1.0, 1.0]
-periodic = [true, true]
-[resolution]
-dx = 0.02
-[physics]
-c0 = 10.0
-alpha = 0.02
-background_pressure = 1000.0
-[shifting]
-mode = "deltaplus"
-density_update = "divergence"
-[time]
-end = 1.0
-[[fluid]]
-shape = "box"
-min = [0.0, 0.0]
-max = [1.0, 1.0]
-velocity = [1.0, 0.0]
-arrangement = "relaxed"
-)";
-  const std::string zone = "[[refinement]]\nshape = \"box\"\nmin = [0.35, 0.35]\nmax = [0.65, 0.65]\n";
-  const Case refined = read_case_text(text + zone, "stream.toml");
+  const std::string text = stream_case("background_pressure = 1000.0\n", "arrangement = \"relaxed\"\n",
+                                       "[shifting]\nmode = \"deltaplus\"\ndensity_update = \"divergence\"\n");
+  const Case refined = read_case_text(text + stream_zone, "stream.toml");
   if (dp::testing::tiny()) return dp::testing::expect_sane_run(refined);
   struct Noise {
     double worst_rho = 0.0, rms_rho = 0.0, worst_u = 0.0;
@@ -499,7 +480,7 @@ TEST(Refinement, VortexCrossesALevelBoundary) {
   // vortex's own pressure well (ρ0 A²σ²/2 = 0.34 % of ρ0 c0²): a pressure shock at the splits
   // or removals would show above it. Inside the zone the vortex is not yet more accurate than
   // on the uniform coarse run (docs/validation.md): printed, not asserted. One global Δt only:
-  // with per-level Δt the run stops at t = 0.97 s, where the vortex leaves by the zone's corner
+  // with per-level Δt the run stops at t = 0.72 s, at the zone's corner where the vortex leaves
   // (docs/validation.md).
   const TaylorVortex v{.U = 1.0, .x0 = 0.5, .y0 = 0.5, .sigma0 = 0.1, .A0 = 0.5 / (0.1 * std::exp(-0.5)),
                        .nu = 1e-3, .Lx = 2.0, .Ly = 1.0};

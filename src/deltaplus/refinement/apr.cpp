@@ -319,14 +319,14 @@ InterpolationStats interpolate_passive(FluidParticles<D>& target, PassiveSet cod
 
 template <int D>
 std::size_t keep_passive_off_walls(FluidParticles<D>& f, const GhostParticles<D>& ghosts,
-                                   const CellGrid<D>& ghost_grid, std::size_t first, bool from_finer_only) {
+                                   const CellGrid<D>& ghost_grid, std::size_t first) {
   if (ghosts.size() == 0 || f.passive.empty()) return 0;
   const double dx = f.spacing, closest = 0.8 * dx;
   const std::size_t n = f.size();
   std::size_t moved = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : moved)
   for (std::size_t i = first; i < n; ++i) {
-    if (f.passive[i] == 0 || (from_finer_only && !in_set(from_finer_codes, f.passive[i]))) continue;
+    if (f.passive[i] == 0) continue;
     bool was_moved = false;
     for (int it = 0; it < 8; ++it) {
       double d2 = closest * closest;
@@ -355,7 +355,7 @@ std::size_t keep_passive_off_walls(FluidParticles<D>& f, const GhostParticles<D>
                                                          const Box<D>&);                                          \
   template std::size_t remove_beyond_band<D>(FluidParticles<D>&, const ZoneDistance<D>&, const RefinementBands&); \
   template std::size_t keep_passive_off_walls<D>(FluidParticles<D>&, const GhostParticles<D>&,                    \
-                                                 const CellGrid<D>&, std::size_t, bool);                            \
+                                                 const CellGrid<D>&, std::size_t);                            \
   template InterpolationStats interpolate_passive<D>(FluidParticles<D>&, PassiveSet, const FluidParticles<D>&,          \
                                                      const CellGrid<D>&, const WendlandC2<D>&, bool,                \
                                                      const InterpolationInTime<D>*, FluidRates<D>*);

@@ -60,13 +60,12 @@ std::size_t remove_beyond_band(FluidParticles<D>& fine, const ZoneDistance<D>& p
 /// Passive particles feel no wall: moving with the velocity of another level, and placed as
 /// daughters at the quarters of a mother that may lie nearer a wall than Δx_{k−1}/2 (a surge's
 /// tip rides along a floor), they can come nearer a wall than a fluid particle would, and go
-/// through it once active. Each passive particle from `first` on (from_finer_only: of code
-/// from_finer only) nearer a ghost than 0.8 Δx (on the lattice the first fluid row lies Δx
+/// through it once active. Each passive particle from `first` on nearer a ghost than 0.8 Δx (on the lattice the first fluid row lies Δx
 /// from the first ghost row, at a corner too) is moved away from that ghost in steps of Δx/8
 /// until none is. Returns how many were moved.
 template <int D>
 std::size_t keep_passive_off_walls(FluidParticles<D>& f, const GhostParticles<D>& ghosts,
-                                   const CellGrid<D>& ghost_grid, std::size_t first, bool from_finer_only);
+                                   const CellGrid<D>& ghost_grid, std::size_t first);
 
 /// Dρ/Dt and Du/Dt of a set of particles (interpolate_passive's optional output).
 template <int D>

@@ -251,7 +251,7 @@ void Levels<D>::adapt() {
       const std::size_t split =
           split_mothers(level(k - 1).fluid, fine.fluid, phi, bands, fine.domain, next_id_[static_cast<std::size_t>(k)]);
       // The new daughters off the walls (the ghosts are fixed: their grid holds).
-      stats_.kept_off_walls += keep_passive_off_walls(fine.fluid, fine.ghosts, fine.ghost_grid, born, false);
+      stats_.kept_off_walls += keep_passive_off_walls(fine.fluid, fine.ghosts, fine.ghost_grid, born);
       const std::size_t removed = remove_beyond_band(fine.fluid, phi, bands);
       stats_.splits += split;
       stats_.removed += removed;
@@ -262,9 +262,9 @@ void Levels<D>::adapt() {
   for (int k = 0; k < L; ++k) {
     auto& s = level(k);
     if (changed[static_cast<std::size_t>(k)] != 0) integrator(k).particles_changed(s);  // timed as a sort
-    // Inside a finer zone the passive particles follow the finer level's velocity: off the walls.
+    // Passive particles follow another level's velocity and feel no wall: off the walls.
     ScopedTimer t(integrator(0).timers(), Stage::refinement);
-    stats_.kept_off_walls += keep_passive_off_walls(s.fluid, s.ghosts, s.ghost_grid, 0, true);
+    stats_.kept_off_walls += keep_passive_off_walls(s.fluid, s.ghosts, s.ghost_grid, 0);
   }
   ScopedTimer t(integrator(0).timers(), Stage::refinement);
   stats_.kept_off_walls += keep_passive_out_of_bodies();
@@ -357,7 +357,7 @@ std::size_t Levels<D>::regrid_resumed(int stored, const std::vector<std::int64_t
     const std::size_t born = fine.fluid.size();
     made += (std::size_t{1} << D) *
             split_mothers(coarse.fluid, fine.fluid, phi, bands, fine.domain, next_id_[static_cast<std::size_t>(k)]);
-    keep_passive_off_walls(fine.fluid, fine.ghosts, fine.ghost_grid, born, false);
+    keep_passive_off_walls(fine.fluid, fine.ghosts, fine.ghost_grid, born);
     relax_daughters(k, born);
     // The new daughters' mothers lie where level k − 1 was active (outside the checkpoint's
     // zones of level k, or there were none): the fit (and the band's passive particles').
