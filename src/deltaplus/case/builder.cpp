@@ -892,12 +892,11 @@ LevelSet<D> build_levels(const Case& c) {
     ck.open_boundary.enabled = false;
     const ZoneDistance<D> phi(ref, k, out.states[0].bodies, 0.0, bands.unsplit + dx_of(k - 1));
     LevelClip<D> clip;
-    // The level's particles are the daughters of the level-(k−1) sites that split: a site of
-    // this lattice belongs to the coarser site whose cell holds it
+    // The level's particles: its lattice sites whose cell of the coarser lattice lies within
+    // the split band or a coarse spacing beyond it; keep_daughters_of_split_mothers below then
+    // keeps those whose nearest coarser particle is marked split, wherever those particles lie.
     const Vec<D> origin = to_vec<D>(c.resolution.origin);
     const double dx_coarse = dx_of(k - 1);
-    // (a coarse cell beyond the split band: keep_daughters_of_split_mothers below then keeps
-    // the daughters of the particles marked split, wherever the coarser particles lie).
     clip.keep_fluid = [&phi, &bands, origin, dx_coarse](const Vec<D>& x) {
       Vec<D> mother;
       for (int a = 0; a < D; ++a)

@@ -169,7 +169,7 @@ namespace {
 /// the refined corner of the 3D tank (test Refinement.HydrostaticTankInThreeDimensionsWithARefinedBox)
 /// did not come to rest with quadratic fits of amplification 2 to 3 (a third of its fits, at
 /// walls and at the other level's edge; 0.046 m/s against the uniform run's 0.0065 m/s), and
-/// does with those fits linear (0.0046 m/s); with a bound of 3 it did not. In 2D no bound
+/// does with those fits linear (0.0066 m/s); with a bound of 3 it did not. In 2D no bound
 /// yet: the quadratic fits of the refined cylinder lie at 1.2–1.5 but 5 % at 2–2.5 and 0.5 %
 /// above 3, and its validated figures (docs/validation.md) were measured without one.
 template <int D>
