@@ -175,6 +175,14 @@ namespace {
 template <int D>
 constexpr double max_fit_amplification = D == 3 ? 2.0 : std::numeric_limits<double>::infinity();
 
+/// A thread's sources of the fit in progress, their weights and bases (where the amplification
+/// is bounded: touched nowhere else, so the unbounded fit's code stays as it was).
+template <int D>
+std::vector<std::pair<double, Eigen::Vector<double, quadratic_size<D>>>>& fit_terms() {
+  thread_local std::vector<std::pair<double, Eigen::Vector<double, quadratic_size<D>>>> terms;
+  return terms;
+}
+
 /// One passive particle's fit (interpolate_passive): ρ, u, Dρ/Dt, Du/Dt, λ and the normal sum.
 template <int D>
 struct PassiveFit {
@@ -196,13 +204,12 @@ PassiveFit<D> fit_at(const Vec<D>& x, const FluidParticles<D>& source, PassiveSe
   PassiveFit<D> fit;
   // Each source's weight and basis, for the fit's amplification below (where it is bounded).
   constexpr bool bounded = max_fit_amplification<D> < std::numeric_limits<double>::infinity();
-  thread_local std::vector<std::pair<double, Eigen::Vector<double, M>>> terms;
-  terms.clear();
+  if constexpr (bounded) fit_terms<D>().clear();
   grid.for_each_neighbor(source.pos, x, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
     if (!source.passive.empty() && !in_set(sources, source.passive[j])) return;
     const double w = kernel.W(std::sqrt(r2)) * source.vol[j];
     const auto c = quadratic_basis<D>(Vec<D>(rij * inv_h));
-    if constexpr (bounded) terms.emplace_back(w, c);
+    if constexpr (bounded) fit_terms<D>().emplace_back(w, c);
     Eigen::Vector<double, C> phi = Eigen::Vector<double, C>::Zero();
     phi[0] = source.rho[j];
     phi.template segment<D>(1) = source.vel[j];
@@ -242,7 +249,7 @@ PassiveFit<D> fit_at(const Vec<D>& x, const FluidParticles<D>& source, PassiveSe
       // how much of the sources' noise reaches the passive particle.
       const Eigen::Vector<double, K> g = inv.row(0).transpose();
       double amplification = 0.0;
-      for (const auto& [w, c] : terms) amplification += w * std::abs(g.dot(c.template head<K>()));
+      for (const auto& [w, c] : fit_terms<D>()) amplification += w * std::abs(g.dot(c.template head<K>()));
       if (!(amplification <= max_fit_amplification<D> * sw)) return false;
     }
     value.template head<C>() = (inv.row(0) * Bn).transpose();
