@@ -46,7 +46,7 @@ std::size_t split_mothers(FluidParticles<D>& coarse, FluidParticles<D>& fine, co
 /// coarse cell beyond the split band; where the coarser particles are off their lattice (a
 /// relaxed arrangement) a mother outside the band whose lattice cell lay inside it would
 /// otherwise split later on top of the daughters already there, doubling the fluid (a
-/// stream carried them into the zone as a density pulse of 0.6 %), and one inside whose cell
+/// stream carried them into the zone as a density pulse of 0.78 %), and one inside whose cell
 /// lay outside would leave a hole. On the lattice the nearest mother is the one whose cell
 /// holds the particle: nothing changes. Returns how many were dropped.
 template <int D>
