@@ -300,6 +300,66 @@ TEST(Refinement, SurgeFrontCrossesALevelBoundary) {
   }
 }
 
+// tier: validation
+TEST(Refinement, DamBreakRefinedAtTheFarWallRunsThroughTheImpact) {
+  // The Colagrossi–Landrini tank at H/Δx = 20 with the far wall's corner refined to H/Δx = 40:
+  // the surge arrives as a film a coarse particle or two thick, crosses the level boundary at
+  // x = 2.5 m, hits the far wall at t ≈ 0.6 s and runs up it. The refined run must go through
+  // the impact and the run-up to t = 1.2 s with each way of stepping, and the wall pressure at
+  // y = 0.267 H (Buchner's P1) averaged over t = 0.6–1.2 s must lie nearer the uniform
+  // H/Δx = 40 run's than the uniform H/Δx = 20 run's, and within 9 % of it: the uniform runs at
+  // H/Δx = 40 and 80 differ by 9 % there (docs/validation.md, "Dam break: impact on the far
+  // wall") — the fine level carries the impact as well as a uniform fine run. The lowest
+  // probe (y = 0.01 H, inside the first particle row) is printed only.
+  const double t_end = 1.2;
+  auto with = [&](std::vector<std::string> more) {
+    more.push_back("time.end=1.2");
+    more.push_back("output.vtk=false");
+    return shipped_case("dambreak", more);
+  };
+  auto refined = [&](const char* dt_mode) {
+    return with({"resolution.dx=0.03", dt_mode, R"(refinement=[{shape="box", min=[2.5, -0.5], max=[3.6, 1.2]}])"});
+  };
+  if (dp::testing::tiny()) return dp::testing::expect_sane_run(refined(time_modes[0]));
+  // The time averages of the pressure at P1 and P4 over t = 0.6–1.2 s, read on the finest
+  // level at each probe after every step (no pressure: no water there, 0).
+  auto wall_pressures = [&](const Case& c) {
+    Simulation<2> sim(c);
+    std::array<Vec<2>, 2> probes;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto& at = sim.config().probes.at(k == 0 ? 0 : 3).position;
+      probes[k] = Vec<2>(at[0], at[1]);
+    }
+    std::array<double, 2> integral{0.0, 0.0};
+    while (sim.state().time < t_end - 1e-12) {
+      const double t0 = sim.state().time;
+      const std::string stop = sim.advance(t_end);
+      EXPECT_EQ(stop, "");
+      if (!stop.empty()) break;
+      const double dt = sim.state().time - t0;
+      if (t0 < 0.6) continue;
+      for (std::size_t k = 0; k < 2; ++k) {
+        const auto& s = sim.levels().level(sim.levels().finest_level_at(probes[k]));
+        const double p = probe_pressure(s, probes[k]);
+        integral[k] += (std::isfinite(p) ? p : 0.0) * dt;
+      }
+    }
+    EXPECT_NEAR(sim.state().time, t_end, 1e-9);
+    return std::array<double, 2>{integral[0] / (t_end - 0.6), integral[1] / (t_end - 0.6)};
+  };
+  const auto coarse = wall_pressures(with({"resolution.dx=0.03"}));
+  const auto fine = wall_pressures(with({"resolution.dx=0.015"}));
+  for (const char* dt_mode : time_modes) {
+    SCOPED_TRACE(dt_mode);
+    const auto p = wall_pressures(refined(dt_mode));
+    for (std::size_t k = 0; k < 2; ++k)
+      std::cout << "  " << dt_mode << ", p(" << (k == 0 ? "0.01" : "0.267") << " H) mean over 0.6-1.2 s: coarse "
+                << coarse[k] << ", refined " << p[k] << ", fine " << fine[k] << " Pa\n";
+    EXPECT_LT(std::abs(p[1] - fine[1]), std::abs(coarse[1] - fine[1]));
+    EXPECT_LT(std::abs(p[1] - fine[1]), 0.09 * fine[1]);
+  }
+}
+
 // tier: verification
 TEST(Refinement, OneAndTwoThreadsGiveTheSameBits) {
   // A refined dam break through the splits of its first steps: every transfer is a gather or a

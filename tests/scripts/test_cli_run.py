@@ -6,7 +6,8 @@
 
 - `deltaplus run` with no CASE runs the self-propelled fish;
 - `deltaplus cases` lists every cases/*.toml; `deltaplus cases NAME` prints a case that runs;
-- `deltaplus check` reports particle counts, h, Δt and steps, and writes nothing;
+- `deltaplus check` reports particle counts, h, Δt and steps, and writes nothing; it warns of a refined
+  box whose face lies on a lattice row;
 - `deltaplus run` writes every promised file; `--set` shows in the resolved case.toml;
 - running the written case.toml again reproduces diagnostics.csv and probes.csv exactly;
 - an output folder that cannot be created: exit 2, a message naming it, nothing written.
@@ -66,6 +67,15 @@ def main():
         for word in ("fluid particles", "ghost particles", "h = ", "initial dt", "steps"):
             check(word in r.stdout, f"check reports '{word}'")
         check(sorted(os.listdir(tmp)) == ["h.toml"], "check writes nothing")
+
+        # A refined box whose face lies on a row of the lattice (Δx = 0.05: rows at 0.025 + 0.05 i)
+        # is warned of, naming the zone and the face; a box whose faces are off every row is not.
+        zone = 'refinement=[{{name="z", shape="box", min=[{}, 0.3], max=[0.7, 0.7]}}]'
+        r = run(dp, "check", minimal, "--set", zone.format(0.325))
+        check(r.returncode == 0 and "warning: refinement[0] (z): its face x = 0.325 lies on a row of level 0" in r.stdout,
+              f"check warns of a zone face on a lattice row: {r.stdout}")
+        r = run(dp, "check", minimal, "--set", zone.format(0.3))
+        check(r.returncode == 0 and "warning" not in r.stdout, f"no warning for faces off the rows: {r.stdout}")
 
         out = os.path.join(tmp, "run1")
         r = run(dp, "run", minimal, "--out", out, "--quiet", "--set", "physics.c0=25", "--set", "time.output_interval=0.02")

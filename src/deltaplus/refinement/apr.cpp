@@ -165,18 +165,18 @@ Eigen::Vector<double, quadratic_size<D>> quadratic_basis(const Vec<D>& r) {
 
 namespace {
 /// The largest amplification Σ_j |a_j| a passive particle's fit may have (fit_at): the
-/// quadratic fit falls back to the linear one above it, the linear one to Shepard's. In 3D 2:
+/// quadratic fit falls back to the linear one above it, the linear one to Shepard's. Measured:
 /// the refined corner of the 3D tank (test Refinement.HydrostaticTankInThreeDimensionsWithARefinedBox)
 /// did not come to rest with quadratic fits of amplification 2 to 3 (a third of its fits, at
 /// walls and at the other level's edge; 0.046 m/s against the uniform run's 0.0065 m/s), and
-/// does with those fits linear (0.0066 m/s); with a bound of 3 it did not. In 2D no bound
-/// yet: the quadratic fits of the refined cylinder lie at 1.2–1.5 but 5 % at 2–2.5 and 0.5 %
-/// above 3, and its validated figures (docs/validation.md) were measured without one.
-template <int D>
-constexpr double max_fit_amplification = D == 3 ? 2.0 : std::numeric_limits<double>::infinity();
+/// does with those fits linear (0.0066 m/s); with a bound of 3 it did not. In 2D the dam break
+/// refined at its far wall (test Refinement.DamBreakRefinedAtTheFarWallRunsThroughTheImpact)
+/// stopped in 4 of 12 runs (zones and ways of stepping) after the impact, passive particles at
+/// the splashing surface fitted to densities 40–50 % off ρ0; with a bound of 3 in 1, with 2 in
+/// none.
+constexpr double max_fit_amplification = 2.0;
 
-/// A thread's sources of the fit in progress, their weights and bases (where the amplification
-/// is bounded: touched nowhere else, so the unbounded fit's code stays as it was).
+/// A thread's sources of the fit in progress, their weights and bases (the amplification).
 template <int D>
 std::vector<std::pair<double, Eigen::Vector<double, quadratic_size<D>>>>& fit_terms() {
   thread_local std::vector<std::pair<double, Eigen::Vector<double, quadratic_size<D>>>> terms;
@@ -202,14 +202,14 @@ PassiveFit<D> fit_at(const Vec<D>& x, const FluidParticles<D>& source, PassiveSe
   Moments A = Moments::Zero();
   Values B = Values::Zero();
   PassiveFit<D> fit;
-  // Each source's weight and basis, for the fit's amplification below (where it is bounded).
-  constexpr bool bounded = max_fit_amplification<D> < std::numeric_limits<double>::infinity();
-  if constexpr (bounded) fit_terms<D>().clear();
+  // Each source's weight and basis, for the fit's amplification below.
+  auto& terms = fit_terms<D>();
+  terms.clear();
   grid.for_each_neighbor(source.pos, x, [&](std::uint32_t j, const Vec<D>& rij, double r2) {
     if (!source.passive.empty() && !in_set(sources, source.passive[j])) return;
     const double w = kernel.W(std::sqrt(r2)) * source.vol[j];
     const auto c = quadratic_basis<D>(Vec<D>(rij * inv_h));
-    if constexpr (bounded) fit_terms<D>().emplace_back(w, c);
+    terms.emplace_back(w, c);
     Eigen::Vector<double, C> phi = Eigen::Vector<double, C>::Zero();
     phi[0] = source.rho[j];
     phi.template segment<D>(1) = source.vel[j];
@@ -243,15 +243,13 @@ PassiveFit<D> fit_at(const Vec<D>& x, const FluidParticles<D>& source, PassiveSe
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > lambda_min)) return false;
     const Mat inv = ldlt.solve(Mat::Identity());
     if (!(inv.norm() < 1.0 / lambda_min)) return false;
-    if constexpr (bounded) {
-      // The fit is φ(x) = Σ_j a_j φ_j, a_j = (w_j/Σw) gᵀc_j with g the first row of (A/Σw)⁻¹:
-      // its amplification Σ_j |a_j| (a Lebesgue constant; 1 for Shepard's average) bounds
-      // how much of the sources' noise reaches the passive particle.
-      const Eigen::Vector<double, K> g = inv.row(0).transpose();
-      double amplification = 0.0;
-      for (const auto& [w, c] : fit_terms<D>()) amplification += w * std::abs(g.dot(c.template head<K>()));
-      if (!(amplification <= max_fit_amplification<D> * sw)) return false;
-    }
+    // The fit is φ(x) = Σ_j a_j φ_j, a_j = (w_j/Σw) gᵀc_j with g the first row of (A/Σw)⁻¹:
+    // its amplification Σ_j |a_j| (a Lebesgue constant; 1 for Shepard's average) bounds how
+    // much of the sources' noise reaches the passive particle.
+    const Eigen::Vector<double, K> g = inv.row(0).transpose();
+    double amplification = 0.0;
+    for (const auto& [w, c] : terms) amplification += w * std::abs(g.dot(c.template head<K>()));
+    if (!(amplification <= max_fit_amplification * sw)) return false;
     value.template head<C>() = (inv.row(0) * Bn).transpose();
     return true;
   };

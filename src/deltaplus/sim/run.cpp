@@ -662,6 +662,36 @@ int run_case_d(const Case& c, const RunOptions& opts) {
   return code;
 }
 
+/// `check`'s warnings on the refinement zones: a fixed box zone whose face lies on a row of the
+/// coarser level's lattice or of its own (sites at origin + (i + ½) Δx_k, Δx_k = dx / 2^k) puts
+/// that row's particles on the zone's edge, where round-off turns them active and passive from
+/// step to step (seen on the 3D tank with a refined corner: the active mass jumped by a row).
+std::string zone_edge_warnings(const Case& c) {
+  static constexpr const char* axes = "xyz";
+  std::string text;
+  for (std::size_t z = 0; z < c.refinement.size(); ++z) {
+    const auto& r = c.refinement[z];
+    if (r.shape != ZoneShape::box || !r.body.empty()) continue;
+    for (int a = 0; a < c.info.dimension; ++a) {
+      const auto ua = static_cast<std::size_t>(a);
+      for (const double face : {r.min[ua] - r.distance, r.max[ua] + r.distance}) {
+        for (const int k : {r.level - 1, r.level}) {
+          const double dx_k = c.resolution.dx / std::pow(2.0, k);
+          const double sites = (face - c.resolution.origin[ua]) / dx_k - 0.5;
+          if (std::abs(sites - std::round(sites)) > 1e-6) continue;
+          text += fmt::format(
+              "\n  warning: refinement[{}]{}: its face {} = {:g} lies on a row of level {}'s lattice (dx = {:g}): that "
+              "row's particles sit on the zone's edge and can turn active and passive from step to step; move the "
+              "face by a quarter of that spacing",
+              z, r.name.empty() ? "" : " (" + r.name + ")", axes[a], face, k, dx_k);
+          break;
+        }
+      }
+    }
+  }
+  return text;
+}
+
 template <int D>
 CheckReport check_case_d(const Case& c) {
   Simulation<D> sim(c);
@@ -678,6 +708,7 @@ CheckReport check_case_d(const Case& c) {
       c.info.name, D, c.file, particle_summary(s, sim.body_state()) + (sim.levels().count() > 1 ? "\n" : "") +
       refinement_summary(sim.levels()), c.resolution.dx, r.h, c.resolution.h_over_dx, 2 * r.h, r.dt,
       c.time.cfl, r.steps, c.time.end, static_cast<long>(std::ceil(c.time.end / output_interval(c))));
+  r.text += zone_edge_warnings(c);
   return r;
 }
 

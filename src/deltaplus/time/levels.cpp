@@ -14,7 +14,17 @@ Levels<D>::Levels(std::vector<State<D>> states, Refinement<D> refinement, const 
     : states_(std::move(states)), refinement_(std::move(refinement)) {
   StepControl c = control;
   c.refined = refinement_.enabled();
-  for (std::size_t k = 0; k < states_.size(); ++k) integrators_.emplace_back(c);
+  for (std::size_t k = 0; k < states_.size(); ++k) {
+    // shifting.at_walls = "tangential" on the coarsest level only: a finer level's particles
+    // are daughters, placed by their mothers (not on a lattice row off the wall), and a thin
+    // film of them along a wall must be able to shift off it — with the tangential shift the
+    // dam break refined at its far wall lost its film through the floor and the far wall at
+    // the impact for every zone that began downstream of the falling column (docs/theory.md,
+    // "Shifting at walls").
+    StepControl level_control = c;
+    if (k > 0) level_control.shift.tangential_at_walls = false;
+    integrators_.emplace_back(level_control);
+  }
   for (const auto& s : states_) {
     std::int64_t next = 0;
     for (const auto id : s.fluid.id) next = std::max(next, id + 1);
