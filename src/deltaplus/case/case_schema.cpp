@@ -326,7 +326,9 @@ const std::vector<Key<ShiftingSpec>>& keys<ShiftingSpec>() {
        .doc = "`\"tangential\"`: a particle with wall or body ghosts in its kernel is shifted only along the wall "
               "(the part along Σ_g ∇W V_g removed) — the dam-break front then stays as close to Martin & Moyce as "
               "without shifting, the field next to walls is no smoother than unshifted (docs/theory.md, \"Shifting "
-              "at walls\"); the shipped dam breaks use it. `\"full\"`: Sun et al. 2017, for closed and body flows"},
+              "at walls\"); the shipped dam breaks use it; in a refined run it holds on the coarsest level, the finer "
+              "levels shift fully (their particles are daughters, not on a lattice row off the wall: docs/theory.md). "
+              "`\"full\"`: Sun et al. 2017, for closed and body flows"},
   };
   return k;
 }
