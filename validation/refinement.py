@@ -18,8 +18,9 @@ run against the uniform runs at its coarse and at its fine spacing.
    cycles of t ≥ 25 s. Then, the inlet 15 D upstream, a run to t = 50 s continued from its
    checkpoint with the zones changed on resume (docs/theory.md): a box at D/Δx = 24 about the
    cylinder and the near wake to t = 75 s (statistics from t = 56 s), then a fourth level,
-   D/Δx = 48, to t = 97 s (statistics from t = 78 s); then at Re = 200 (ν halved on resume) to
-   t = 111 s and on to 135 s (statistics from t = 115 s). Each with the cost against a uniform run at its
+   D/Δx = 48, to t = 97 s (statistics from t = 78 s), and from there a fifth, D/Δx = 96, to
+   t = 115 s (statistics from t = 100 s); from t = 97 s at D/Δx = 48 at Re = 200 (ν halved on
+   resume) to t = 111 s and on to 135 s (statistics from t = 115 s). Each with the cost against a uniform run at its
    finest spacing (run.log) and its wall clock per simulated second. Hours on 2 cores.
 
 Writes refinement.md."""
@@ -111,6 +112,13 @@ ZONES_48 = ('refinement=[{name="wake", shape="box", min=[-2.7, -3.0], max=[9.0, 
             '{name="near", level=2, shape="box", min=[-1.5, -1.5], max=[6.0, 1.5]}, '
             '{name="body", level=3, shape="box", min=[-0.8, -0.8], max=[2.0, 0.8]}]')
 
+# D/Δx = 96 at the body: a fifth level about the cylinder and the start of its shear layers,
+# the level-3 box grown to hold it by its split band and a level-3 support.
+ZONES_96 = ('refinement=[{name="wake", shape="box", min=[-2.7, -3.0], max=[9.0, 3.0]}, '
+            '{name="near", level=2, shape="box", min=[-1.5, -1.5], max=[6.0, 1.5]}, '
+            '{name="body", level=3, shape="box", min=[-0.95, -0.95], max=[2.2, 0.95]}, '
+            '{name="skin", level=4, shape="box", min=[-0.65, -0.65], max=[1.2, 0.65]}]')
+
 
 def cylinder_sets(end, zones=ZONES_24, inlet=15.0):
     """cylinder_re100 in the 36 D channel with its inlet `inlet` D upstream, D/Δx = 6 / 12 / 24
@@ -179,8 +187,8 @@ def uniform_factor(run, last=True):
 def cylinder(args, out):
     """Re = 100: the inlet 5 D and 15 D upstream at D/Δx = 6 / 12 from rest to t = 60 s; with the
     inlet 15 D upstream, D/Δx = 6 / 12 to t = 50 s, continued at D/Δx = 24 (a level added on
-    resume) to t = 75 s, then at D/Δx = 48 to t = 97 s, then at Re = 200 to t = 111 s and on to
-    t = 135 s."""
+    resume) to t = 75 s, then at D/Δx = 48 to t = 97 s; from there at D/Δx = 96 to t = 115 s, and
+    at Re = 200 to t = 111 s and on to t = 135 s."""
     inlet5 = common.run_case(args, "cylinder_re100", os.path.join(out, "cylinder_6_12_inlet5"),
                              cylinder_sets(60, ZONES_12, inlet=5.0))
     # The inlet-15 D run to t = 50 s is the refined chain's start; a copy of it goes on to 60 s.
@@ -189,6 +197,8 @@ def cylinder(args, out):
                             cylinder_sets(60, ZONES_12))
     mid = continue_case(args, "cylinder_re100", base, os.path.join(out, "cylinder_6_24"), cylinder_sets(75))
     fine = continue_case(args, "cylinder_re100", mid, os.path.join(out, "cylinder_6_48"), cylinder_sets(97, ZONES_48))
+    finest = continue_case(args, "cylinder_re100", fine, os.path.join(out, "cylinder_6_96"),
+                           cylinder_sets(115, ZONES_96))
     re200 = continue_case(args, "cylinder_re100", fine, os.path.join(out, "cylinder_6_48_re200"),
                           cylinder_sets(111, ZONES_48) + ["physics.nu=0.005"])
     re200 = continue_case(args, "cylinder_re100", re200, os.path.join(out, "cylinder_6_48_re200_135"),
@@ -198,6 +208,7 @@ def cylinder(args, out):
                                      ("D/Δx = 6 / 12, inlet 15 D upstream, t ≥ 25 s", inlet15, 25.0, 60.0),
                                      ("D/Δx = 6 / 12 / 24, t ≥ 56 s", mid, 56.0, 75.0),
                                      ("D/Δx = 6 / 12 / 24 / 48, t ≥ 78 s", fine, 78.0, 97.0),
+                                     ("D/Δx = 6 / 12 / 24 / 48 / 96, t ≥ 100 s", finest, 100.0, 115.0),
                                      ("Re = 200, D/Δx = 6 / 12 / 24 / 48, t ≥ 115 s", re200, 115.0, 135.0)):
         d = common.dpio.read_csv(os.path.join(run, "bodies.csv"))
         keep = d["time"] <= t_to + 1e-9
