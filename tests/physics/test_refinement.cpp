@@ -1,7 +1,7 @@
 // Adaptive particle refinement (time/levels.hpp, refinement/apr.hpp) on flows whose answer
 // is known: a tank at rest with a refined box, a uniform stream through a refined zone, a
-// dam-break surge whose front and free surface cross a level boundary, a vortex carried through
-// a zone; the same bits on one and two threads.
+// dam-break surge whose front and free surface cross a level boundary, a dam break whose surge
+// hits a refined far wall, a vortex carried through a zone; the same bits on one and two threads.
 #include <gtest/gtest.h>
 
 #include <cmath>
