@@ -19,7 +19,7 @@ run against the uniform runs at its coarse and at its fine spacing.
    checkpoint with the zones changed on resume (docs/theory.md): a box at D/Δx = 24 about the
    cylinder and the near wake to t = 75 s (statistics from t = 56 s), then a fourth level,
    D/Δx = 48, to t = 97 s (statistics from t = 78 s), and from there a fifth, D/Δx = 96, to
-   t = 115 s (statistics from t = 100 s); from t = 97 s at D/Δx = 48 at Re = 200 (ν halved on
+   t = 115 s (statistics from t = 98.5 s); from t = 97 s at D/Δx = 48 at Re = 200 (ν halved on
    resume) to t = 111 s and on to 135 s (statistics from t = 115 s). Each with the cost against a uniform run at its
    finest spacing (run.log) and its wall clock per simulated second. Hours on 2 cores.
 
@@ -208,7 +208,7 @@ def cylinder(args, out):
                                      ("D/Δx = 6 / 12, inlet 15 D upstream, t ≥ 25 s", inlet15, 25.0, 60.0),
                                      ("D/Δx = 6 / 12 / 24, t ≥ 56 s", mid, 56.0, 75.0),
                                      ("D/Δx = 6 / 12 / 24 / 48, t ≥ 78 s", fine, 78.0, 97.0),
-                                     ("D/Δx = 6 / 12 / 24 / 48 / 96, t ≥ 100 s", finest, 100.0, 115.0),
+                                     ("D/Δx = 6 / 12 / 24 / 48 / 96, t ≥ 98.5 s", finest, 98.5, 115.0),
                                      ("Re = 200, D/Δx = 6 / 12 / 24 / 48, t ≥ 115 s", re200, 115.0, 135.0)):
         d = common.dpio.read_csv(os.path.join(run, "bodies.csv"))
         keep = d["time"] <= t_to + 1e-9
