@@ -7,7 +7,8 @@ run against the uniform runs at its coarse and at its fine spacing.
    unit active mass against exp(−16π²νt/L²), beside the uniform runs at L/Δx = 25 and 50.
 2. Dam break (the Colagrossi–Landrini tank) at H/Δx = 20 with the far wall's corner refined to
    H/Δx = 40 (the surge's free surface crosses the level boundary), both ways of stepping: the
-   wall pressure at P1 and P4 averaged over t = 0.6–1.2 s, the surge's arrival at P1, beside the
+   wall pressure at y = 0.01 H and 0.267 H averaged over t = 0.6–1.2 s, the surge's arrival at
+   the lowest probe, beside the
    uniform runs, or when the guard stopped the refined run.
 3. Unless --quick: the cylinder below to t = 10 s with one global Δt and with per-level Δt: the
    wall-clock time of each (run one after the other, the same threads) and how far apart their
@@ -232,7 +233,7 @@ def main():
     common.write_table(md + ".tg", ["run", "E, t = 0.5 s", "E, t = 1 s", "E, t = 1.5 s", "E/M, t = 0.5 s", "t = 1 s",
                                     "t = 1.5 s", "|u − u_e|, t = 0.5 s",
                                     "t = 1 s", "t = 1.5 s", "max mean v [m/s]"], tg)
-    common.write_table(md + ".db", ["run", "mean p(P1) [Pa]", "mean p(P4) [Pa]", "arrival at P1 [s]"], db)
+    common.write_table(md + ".db", ["run", "mean p(0.01 H) [Pa]", "mean p(0.267 H) [Pa]", "arrival at 0.01 H [s]"], db)
     if not args.quick:
         common.write_table(md + ".dt", ["cylinder to t = 10 s", "steps of level 0", "wall clock [s]", "C_D at t = 10 s"],
                            time_steps(args, out))

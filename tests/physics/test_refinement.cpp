@@ -321,8 +321,10 @@ TEST(Refinement, DamBreakRefinedAtTheFarWallRunsThroughTheImpact) {
     return with({"resolution.dx=0.03", dt_mode, R"(refinement=[{shape="box", min=[2.5, -0.5], max=[3.6, 1.2]}])"});
   };
   if (dp::testing::tiny()) return dp::testing::expect_sane_run(refined(time_modes[0]));
-  // The time averages of the pressure at P1 and P4 over t = 0.6–1.2 s, read on the finest
-  // level at each probe after every step (no pressure: no water there, 0).
+  // The time averages of the pressure at y = 0.01 H and 0.267 H (the case's first and fourth
+  // probes) over t = 0.6–1.2 s, read on the finest level at each probe after every step (no
+  // pressure: no water there, 0). The 9 % is the H/Δx 40 → 80 change of the run-up mean over
+  // t √(g/H) = 3–5.3, a window that overlaps this one (t √(g/H) = 2.4–4.8).
   auto wall_pressures = [&](const Case& c) {
     Simulation<2> sim(c);
     std::array<Vec<2>, 2> probes;
